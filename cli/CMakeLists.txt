@@ -1,0 +1,17 @@
+# The ksmc executable. One file per subcommand; shared plumbing in common/load.
+add_library(ksmc_cli STATIC
+  common.cpp
+  load.cpp
+  alchemy_flags.cpp
+  check_command.cpp
+  ground_command.cpp
+  infer_command.cpp
+  scene_command.cpp
+)
+ksmc_target_defaults(ksmc_cli)
+target_link_libraries(ksmc_cli PUBLIC ksmc::engine ksmc::scene CLI11::CLI11 fmt::fmt
+                      nlohmann_json::nlohmann_json)
+
+add_executable(ksmc main.cpp)
+ksmc_target_defaults(ksmc)
+target_link_libraries(ksmc PRIVATE ksmc_cli)

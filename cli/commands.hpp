@@ -1,0 +1,17 @@
+#pragma once
+/// Each subcommand registers itself on the app and sets `run` when chosen.
+
+#include "cli/common.hpp"
+
+namespace ksmc::cli {
+
+void add_check_command(CLI::App& app, Runner& run);
+void add_ground_command(CLI::App& app, Runner& run);
+void add_infer_command(CLI::App& app, Runner& run);
+void add_scene_command(CLI::App& app, Runner& run);
+
+/// Rewrites Alchemy-style single-dash long flags (`-ms`, `-maxSteps`) for `infer` so CLI11 can
+/// parse them; other commands' arguments pass unchanged. (cli/alchemy_flags.cpp)
+std::vector<std::string> normalize_arguments(std::vector<std::string> args);
+
+}  // namespace ksmc::cli

@@ -1,0 +1,34 @@
+#pragma once
+/// Reading a model and its evidence from files, as check/ground/infer/learn all do.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/model/builder.hpp"
+#include "grammar/diagnostics.hpp"
+#include "grammar/parse.hpp"
+#include "grammar/source.hpp"
+
+namespace ksmc::cli {
+
+struct LoadRequest {
+  std::string model_path;
+  std::vector<std::string> evidence_paths;
+  grammar::ParseOptions parse;
+  engine::BuildOptions build;
+};
+
+/// Everything a run read: sources (for diagnostics), the ASTs and the built model.
+struct Loaded {
+  grammar::ast::MlnFile mln;
+  std::vector<grammar::ast::DbFile> evidence;
+  engine::BuiltModel built;
+};
+
+/// Parses and builds. Returns nullopt when anything failed (diagnostics in diags).
+std::optional<Loaded> load_model(const LoadRequest& request, grammar::SourceManager& sources,
+                                 grammar::Diagnostics& diags);
+
+}  // namespace ksmc::cli

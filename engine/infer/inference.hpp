@@ -1,0 +1,106 @@
+#pragma once
+/// Inference on a const GroundNetwork: exact enumeration, MC-SAT, Gibbs, MaxWalkSAT.
+/// Every sampler takes a seed and is reproducible for a given seed and thread count.
+/// Results are values; nothing here prints. Failures (e.g. a component too large for exact
+/// enumeration, or no state satisfying the hard formulas) throw InferenceError.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/ground/ground_network.hpp"
+
+namespace ksmc::engine {
+
+class InferenceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Options shared by the samplers.
+struct SamplerOptions {
+  std::uint64_t seed = 1;          ///< base seed; chain k uses a seed derived from (seed, k)
+  std::uint32_t samples = 1000;    ///< samples per chain kept after burn-in
+  std::uint32_t burn_in = 100;     ///< samples per chain discarded first
+  std::uint32_t chains = 1;        ///< independent chains (R-hat needs >= 2)
+  std::uint32_t threads = 1;       ///< worker threads for the chains
+  double max_seconds = 0;          ///< wall-clock bound, 0 = none; stops early and says so
+  const std::atomic<bool>* cancel = nullptr;  ///< set to true to stop (Ctrl-C); may be null
+  /// Called with the fraction done (0..1) from time to time; may be empty. Thread-safe calls.
+  std::function<void(double)> progress;
+  /// Returns the name of the first invalid field with a reason, or empty.
+  [[nodiscard]] std::string validate() const;
+};
+
+struct ExactOptions {
+  std::uint32_t max_component_atoms = 26;  ///< refuse components with more unknown atoms
+};
+
+struct McSatOptions {
+  SamplerOptions sampler;
+  // SampleSAT (Wei, Erenrich & Selman 2004): WalkSAT moves with probability walksat_probability,
+  // else simulated-annealing moves at `temperature`.
+  double walksat_probability = 0.5;
+  double walksat_noise = 0.5;     ///< probability of a random literal in a WalkSAT move
+  double temperature = 0.5;       ///< simulated-annealing temperature (in weight units)
+  std::uint32_t max_flips = 0;    ///< SampleSAT flips per sample; 0 = 10 * atoms, at least 1000
+  [[nodiscard]] std::string validate() const;
+};
+
+struct GibbsOptions {
+  SamplerOptions sampler;
+  [[nodiscard]] std::string validate() const;
+};
+
+struct MaxWalkSatOptions {
+  std::uint64_t seed = 1;
+  std::uint32_t tries = 1;
+  std::uint64_t max_flips = 1'000'000;  ///< per try
+  double noise = 0.5;                   ///< probability of a random move
+  std::uint32_t tabu = 5;               ///< flips before an atom may flip again
+  double max_seconds = 0;
+  const std::atomic<bool>* cancel = nullptr;
+  [[nodiscard]] std::string validate() const;
+};
+
+struct InferenceResult {
+  std::string method;
+  std::vector<double> marginals;  ///< P(atom = true), indexed by AtomId (every unknown atom)
+  std::uint64_t samples = 0;      ///< total kept samples over all chains (0 for exact)
+  std::uint32_t chains = 0;
+  double seconds = 0;
+  bool converged = true;          ///< R-hat below 1.1 (samplers) or exact
+  double rhat = std::numeric_limits<double>::quiet_NaN();  ///< max over atoms, NaN if one chain
+  double min_ess = std::numeric_limits<double>::quiet_NaN();
+  bool stopped_early = false;     ///< time bound or cancel
+  std::string message;            ///< human-readable note, e.g. "stopped after 2.0 s"
+};
+
+struct MapResult {
+  std::vector<std::uint8_t> state;  ///< value per AtomId
+  double cost = 0;                  ///< sum of weights of violated soft features
+  std::uint64_t hard_violations = 0;
+  std::uint64_t flips = 0;
+  double seconds = 0;
+  bool stopped_early = false;
+  std::string message;
+};
+
+InferenceResult infer_exact(const GroundNetwork& net, const ExactOptions& options = {});
+InferenceResult infer_mcsat(const GroundNetwork& net, const McSatOptions& options = {});
+InferenceResult infer_gibbs(const GroundNetwork& net, const GibbsOptions& options = {});
+MapResult infer_map(const GroundNetwork& net, const MaxWalkSatOptions& options = {});
+
+/// log sum over all states y of the unknown atoms (respecting hard features and blocks) of
+/// exp(sum of weights of satisfied features), plus net.log_constant(): the log unnormalized
+/// probability of the evidence world (paper, "Calculation of Prior Probability").
+/// Exact per component; -inf when hard features cannot be satisfied or evidence violates a
+/// hard formula. Throws InferenceError for a component above max_component_atoms.
+double log_partition_exact(const GroundNetwork& net, const ExactOptions& options = {});
+
+}  // namespace ksmc::engine
