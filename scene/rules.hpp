@@ -1,0 +1,52 @@
+#pragma once
+/// Binding a rules file to a scene: the scene predicates form a registry (stable, table, contact,
+/// intersect, hover, higher); a rules file declares those it uses, with the expected arity and a
+/// single object type. The objects and the table become constants of that type.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/model/builder.hpp"
+#include "engine/model/model.hpp"
+#include "grammar/diagnostics.hpp"
+#include "grammar/source.hpp"
+#include "scene/evidence.hpp"
+#include "scene/scene.hpp"
+
+namespace ksmc::scene {
+
+/// One scene predicate the backend can provide.
+struct ScenePredicate {
+  std::string name;
+  std::size_t arity = 1;
+  std::string meaning;
+};
+/// The registry: every scene predicate the backend computes.
+const std::vector<ScenePredicate>& scene_predicate_registry();
+
+struct SceneModel {
+  engine::Model model;
+  std::vector<engine::ConstId> body_constants;  ///< per body (0 = table)
+  std::vector<engine::PredId> evidence_preds;   ///< scene predicates the rules declare
+  std::vector<engine::PredId> query_preds;      ///< declared predicates that are not scene ones
+};
+
+/// Parses the rules file and builds the model with the scene's bodies as constants. Errors
+/// (syntax, a scene predicate declared with the wrong arity or type) go to diags.
+std::optional<SceneModel> load_scene_rules(const std::string& rules_path, const Scene& scene,
+                                           grammar::SourceManager& sources,
+                                           grammar::Diagnostics& diags);
+
+/// The evidence as a Database: every declared scene predicate closed-world (declared_closed),
+/// true atoms listed.
+engine::Database evidence_database(const SceneModel& sm, const SceneEvidence& ev);
+
+/// The evidence as `.db` text (true atoms and, for predicates without true atoms, a comment and
+/// `!` atoms are not needed: ksmc treats scene predicates declared in the rules as closed-world
+/// when reading a file written by this function because every one is listed at least once with
+/// `!` when it has no true atom).
+std::string evidence_db_text(const Scene& scene, const SceneEvidence& ev,
+                             const std::vector<std::string>& predicates);
+
+}  // namespace ksmc::scene
