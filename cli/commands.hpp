@@ -9,6 +9,9 @@ void add_check_command(CLI::App& app, Runner& run);
 void add_ground_command(CLI::App& app, Runner& run);
 void add_infer_command(CLI::App& app, Runner& run);
 void add_scene_command(CLI::App& app, Runner& run);
+/// `scene analyze` (cli/scene_analyze_command.cpp), registered by add_scene_command on its
+/// `scene` subcommand.
+void add_scene_analyze_command(CLI::App& scene, Runner& run);
 
 /// Rewrites Alchemy-style single-dash long flags (`-ms`, `-maxSteps`) for `infer` so CLI11 can
 /// parse them; other commands' arguments pass unchanged. (cli/alchemy_flags.cpp)
