@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Configures and builds ksmc in build/ (Release with debug info). Extra arguments go to cmake.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${KSMC_BUILD_DIR:-$root/build}
+jobs=${KSMC_JOBS:-$(nproc)}
+cmake -S "$root" -B "$build" -G Ninja "$@" > "$build.cmake.log" 2>&1 || { cat "$build.cmake.log"; exit 1; }
+cmake --build "$build" -j "$jobs"
