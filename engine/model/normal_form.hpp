@@ -21,7 +21,9 @@ std::vector<Formula> to_cnf(const Formula& f);
 
 /// Alchemy's semantics (--weight-split clauses): every formula is replaced by its CNF clauses,
 /// each with weight w / (number of clauses); hard formulas become hard clauses. Source index,
-/// location and variables are kept.
+/// location and variables are kept; each clause keeps only the variables it uses (renumbered in
+/// their original order), so it is grounded over its own variables as in Alchemy. Tautological
+/// formulas (no clauses) are dropped. Throws std::length_error past 10^6 clauses per formula.
 Model split_weights_over_clauses(const Model& model);
 
 /// Fully parenthesized text of a model formula, with the model's predicate, constant and
