@@ -1,6 +1,7 @@
 #pragma once
 /// Reading and writing scene files (../shared/SCENE_FORMAT.md) with nlohmann/json. Every error
-/// names the file and the JSON path: `scene.json: objects[3].pose.q_wxyz: expected 4 numbers, got 3`.
+/// names the file and the JSON path: `scene.json: objects[3].pose.q_wxyz: expected 4 numbers, got
+/// 3`.
 
 #include <stdexcept>
 #include <string>

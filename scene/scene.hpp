@@ -16,9 +16,9 @@ struct Camera {
   int width = 640;
   int height = 480;
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
-  std::vector<double> dist;               ///< OpenCV distortion coefficients (may be empty)
+  std::vector<double> dist;                   ///< OpenCV distortion coefficients (may be empty)
   double sigma_x_px = 1.0, sigma_y_px = 1.0;  ///< keypoint noise (paper: 1 px)
-  std::string image;                      ///< optional image file for overlays (relative to scene)
+  std::string image;  ///< optional image file for overlays (relative to scene)
 };
 
 struct ProposalSigma {
@@ -32,11 +32,11 @@ struct Keypoints {
 };
 
 struct SceneObject {
-  std::string id;         ///< as in the file
-  std::string constant;   ///< MLN constant (id mapped to a valid constant, see SCENE_FORMAT.md)
-  std::string cls;        ///< "class"
+  std::string id;        ///< as in the file
+  std::string constant;  ///< MLN constant (id mapped to a valid constant, see SCENE_FORMAT.md)
+  std::string cls;       ///< "class"
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
-  Pose pose_table = Pose::Identity();   ///< box centre frame in the table frame
+  Pose pose_table = Pose::Identity();  ///< box centre frame in the table frame
   ProposalSigma proposal;
   Keypoints keypoints;
 };
@@ -44,7 +44,7 @@ struct SceneObject {
 struct Table {
   std::string id = "T";
   std::string constant = "T";
-  Pose T_sensor_table = Pose::Identity();  ///< maps table-frame points into the sensor frame
+  Pose T_sensor_table = Pose::Identity();        ///< maps table-frame points into the sensor frame
   Eigen::Vector3d half_extents{0.6, 0.4, 0.02};  ///< the table box lies below z = 0
 };
 
@@ -57,6 +57,7 @@ struct GroundTruth {
 struct Scene {
   std::string path;  ///< where it was read from (for relative image paths); may be empty
   Camera camera;
+  bool has_camera = true;  ///< false when the file had no `camera` (evidence-only scenes)
   Table table;
   std::vector<SceneObject> objects;
   std::optional<GroundTruth> ground_truth;

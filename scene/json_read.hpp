@@ -1,0 +1,55 @@
+#pragma once
+/// Internal helpers of scene/io.cpp: typed reads from nlohmann::json that throw SceneError with
+/// the file name and the JSON path (`FILE: objects[3].pose.q_wxyz: expected 4 numbers, got 3`).
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "scene/scene.hpp"
+
+namespace ksmc::scene::detail {
+
+using nlohmann::json;
+
+/// Reads values below one JSON path of one file; every failure throws SceneError.
+class JsonReader {
+ public:
+  explicit JsonReader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const;
+
+  /// `v` must be an object whose keys are all in `allowed`.
+  void expect_object(const json& v, const std::string& path,
+                     std::initializer_list<const char*> allowed) const;
+  /// The member `key` of object `v` (must exist).
+  const json& required(const json& v, const std::string& path, const char* key) const;
+  /// The member or nullptr.
+  static const json* optional(const json& v, const char* key);
+
+  [[nodiscard]] double number(const json& v, const std::string& path) const;
+  [[nodiscard]] double positive(const json& v, const std::string& path) const;
+  [[nodiscard]] int positive_int(const json& v, const std::string& path) const;
+  [[nodiscard]] std::string string(const json& v, const std::string& path) const;
+  /// An array of exactly `n` finite numbers.
+  [[nodiscard]] std::vector<double> numbers(const json& v, const std::string& path,
+                                            std::size_t n) const;
+  /// An array of finite numbers of any length.
+  [[nodiscard]] std::vector<double> number_list(const json& v, const std::string& path) const;
+  [[nodiscard]] Eigen::Vector3d vec3(const json& v, const std::string& path) const;
+  /// Three numbers, each > 0 (half extents).
+  [[nodiscard]] Eigen::Vector3d positive_vec3(const json& v, const std::string& path) const;
+  /// `{"q_wxyz": [4], "t": [3]}` or `{"R": [9, row-major], "t": [3]}`; checks the rotation.
+  [[nodiscard]] Pose pose(const json& v, const std::string& path) const;
+
+ private:
+  std::string file_;
+};
+
+/// `path + "." + key`, or key alone at the root.
+std::string child(const std::string& path, const char* key);
+/// `path + "[i]"`.
+std::string element(const std::string& path, std::size_t i);
+
+}  // namespace ksmc::scene::detail
