@@ -1,6 +1,12 @@
 add_library(ksmc_model
   model.cpp
   normal_form.cpp
+  builder.cpp
+  declarations.cpp
+  formula_builder.cpp
+  expansion.cpp
+  evidence_builder.cpp
+  weight_expr.cpp
 )
 ksmc_target_defaults(ksmc_model)
-target_link_libraries(ksmc_model PUBLIC ksmc::grammar)
+target_link_libraries(ksmc_model PUBLIC ksmc::grammar PRIVATE fmt::fmt)

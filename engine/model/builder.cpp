@@ -1,0 +1,132 @@
+// build_model: declarations, then formulas (types and constants), then evidence (domains grow,
+// Alchemy semantics), then `*`/`+` expansion over the final domains; and resolve_query.
+#include "engine/model/builder.hpp"
+
+#include "engine/model/builder_internal.hpp"
+#include "fmt/format.h"
+
+namespace ksmc::engine {
+
+using detail::BuildContext;
+namespace ast = grammar::ast;
+using grammar::Diagnostic;
+
+std::optional<BuiltModel> build_model(const ast::MlnFile& mln,
+                                      const std::vector<ast::DbFile>& evidence,
+                                      grammar::Diagnostics& diags, const BuildOptions& options) {
+  const std::size_t errors_before = diags.error_count();
+  BuildContext ctx(diags, options);
+
+  // Declarations first, so formulas may use predicates declared after them.
+  for (const ast::Statement& s : mln.statements) {
+    switch (s.kind) {
+      case ast::Statement::Kind::Domain:
+        detail::add_domain(ctx, s.domain);
+        break;
+      case ast::Statement::Kind::Predicate:
+        detail::add_predicate(ctx, s.predicate);
+        break;
+      case ast::Statement::Kind::Function:
+        diags.error(
+            s.function.loc,
+            fmt::format("function declaration '{} {}(...)': functions are not supported yet",
+                        s.function.return_type, s.function.name));
+        break;
+      case ast::Statement::Kind::Formula:
+        break;
+    }
+  }
+
+  std::vector<detail::PendingFormula> pending;
+  std::uint32_t source_index = 0;
+  for (const ast::Statement& s : mln.statements) {
+    if (s.kind != ast::Statement::Kind::Formula) continue;
+    auto f = detail::build_formula(ctx, s.formula, source_index++);
+    if (f) pending.push_back(std::move(*f));
+  }
+
+  BuiltModel out;
+  for (const ast::DbFile& file : evidence) {
+    for (const ast::Database& db : file.databases) {
+      auto built = detail::build_database(ctx, db);
+      if (built) out.databases.push_back(std::move(*built));
+    }
+  }
+
+  for (std::size_t p = 0; p < ctx.model.predicates.size(); ++p) {
+    if (ctx.pred_used[p]) continue;
+    const PredicateInfo& info = ctx.model.predicates[p];
+    diags.warning("unused-predicate", info.decl,
+                  fmt::format("predicate '{}' is declared but never used", info.name));
+  }
+
+  if (diags.error_count() > errors_before) return std::nullopt;
+  for (const detail::PendingFormula& f : pending) {
+    detail::expand_formula(ctx, f, ctx.model.formulas);
+  }
+  out.model = std::move(ctx.model);
+  return out;
+}
+
+std::optional<std::vector<QueryPattern>> resolve_query(const Model& model,
+                                                       const std::vector<ast::QueryItem>& items,
+                                                       grammar::Diagnostics& diags) {
+  const std::size_t errors_before = diags.error_count();
+  std::vector<QueryPattern> out;
+  for (const ast::QueryItem& item : items) {
+    auto p = model.find_predicate(item.predicate);
+    if (!p) {
+      diags.error(item.loc, fmt::format("unknown predicate '{}' in query", item.predicate));
+      continue;
+    }
+    QueryPattern q;
+    q.pred = *p;
+    const PredicateInfo& info = model.predicate(*p);
+    if (item.has_args) {
+      if (item.args.size() != info.arity()) {
+        Diagnostic& d = diags.error(
+            item.loc,
+            fmt::format("predicate '{}' takes {} argument{} but the query gives {}", info.name,
+                        info.arity(), info.arity() == 1 ? "" : "s", item.args.size()));
+        d.notes.push_back({info.decl, fmt::format("'{}' is declared here", info.name)});
+        continue;
+      }
+      bool ok = true;
+      for (std::size_t i = 0; i < item.args.size(); ++i) {
+        const ast::Term& t = item.args[i];
+        if (t.kind == ast::Term::Kind::Variable) {
+          q.args.emplace_back(std::nullopt);
+          continue;
+        }
+        if (t.kind == ast::Term::Kind::Function) {
+          diags.error(t.loc, "function terms in queries: functions are not supported yet");
+          ok = false;
+          continue;
+        }
+        auto c = model.constants.find(t.name);
+        const TypeInfo& type = model.type(info.arg_types[i]);
+        bool member = false;
+        if (c) {
+          for (ConstId d : type.domain) member = member || d == *c;
+        }
+        if (!member) {
+          diags.error(
+              t.loc, fmt::format("unknown constant '{}' of type '{}' in query", t.name, type.name));
+          ok = false;
+          continue;
+        }
+        q.args.emplace_back(*c);
+      }
+      if (!ok) continue;
+      // All positions free is the same as the bare predicate name.
+      bool all_free = true;
+      for (const auto& a : q.args) all_free = all_free && !a.has_value();
+      if (all_free) q.args.clear();
+    }
+    out.push_back(std::move(q));
+  }
+  if (diags.error_count() > errors_before) return std::nullopt;
+  return out;
+}
+
+}  // namespace ksmc::engine

@@ -1,0 +1,92 @@
+#pragma once
+/// Internal to engine/model: the state shared by the stages of build_model (declarations,
+/// formulas, evidence, expansion). Not part of the public API.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "engine/model/builder.hpp"
+#include "engine/model/model.hpp"
+#include "grammar/ast.hpp"
+#include "grammar/diagnostics.hpp"
+
+namespace ksmc::engine::detail {
+
+namespace ast = grammar::ast;
+using grammar::Diagnostic;
+
+/// Per-type bookkeeping next to Model::types.
+struct TypeState {
+  bool declared_domain = false;               ///< given by `t = {...}` in the .mln
+  SourceLoc domain_loc;                       ///< that declaration
+  std::unordered_set<std::uint32_t> members;  ///< index(ConstId) of domain members
+};
+
+/// A formula after type checking, before `+` and `*` expansion (which need the final domains).
+struct PendingFormula {
+  WeightedFormula wf;
+  std::vector<std::uint32_t> plus_vars;                ///< variable indices marked `+`
+  std::vector<std::vector<std::uint32_t>> star_paths;  ///< child-index paths of `*` atoms
+};
+
+class BuildContext {
+ public:
+  BuildContext(grammar::Diagnostics& diags, const BuildOptions& options)
+      : diags_(diags), options_(options) {}
+
+  Model model;
+  std::vector<TypeState> type_state;  ///< parallel to model.types
+  std::vector<bool> pred_used;        ///< parallel to model.predicates
+
+  grammar::Diagnostics& diags() { return diags_; }
+  const BuildOptions& options() const { return options_; }
+
+  /// The type called `name`, created (with `loc` as its first use) when new.
+  TypeId type_for(const std::string& name, SourceLoc loc);
+  /// Adds `c` to the domain of `t`. Returns false (after reporting) when `t` has a declared
+  /// domain, extending it is not allowed and `c` is not in it. `declaring` is true for the
+  /// members of a domain declaration itself.
+  bool add_constant(TypeId t, ConstId c, SourceLoc use, bool declaring = false);
+  /// The predicate called `name`, or an error "undeclared predicate" (with a "did you mean"
+  /// for a predicate that differs only by case). `what` prefixes the message ("", "evidence for ").
+  std::optional<PredId> lookup_predicate(const std::string& name, SourceLoc loc,
+                                         const std::string& what);
+  /// Reports an arity mismatch with a note at the declaration; returns false when it mismatches.
+  bool check_arity(PredId p, std::size_t given, SourceLoc loc, const std::string& what);
+
+ private:
+  grammar::Diagnostics& diags_;
+  const BuildOptions& options_;
+  /// First type each constant was used at, for the constant-types warning.
+  std::unordered_map<std::uint32_t, std::pair<TypeId, SourceLoc>> const_first_type_;
+  std::unordered_set<std::uint32_t> const_warned_;
+};
+
+/// `t = {A, B}` / `t = {1,...,20}` from the .mln or a .db.
+void add_domain(BuildContext& ctx, const ast::DomainDecl& decl);
+/// `p(t1, t2!)`: new, duplicate (warning) or conflicting (error) declaration.
+void add_predicate(BuildContext& ctx, const ast::PredicateDecl& decl);
+
+/// Evaluates a weight expression; nullopt after a located error. `log(0)` is -inf.
+std::optional<double> evaluate_weight(const ast::Expr& e, grammar::Diagnostics& diags);
+
+/// Type-checks one formula statement (types, constants into domains, weight).
+std::optional<PendingFormula> build_formula(BuildContext& ctx, const ast::FormulaDecl& decl,
+                                            std::uint32_t source_index);
+/// `*` then `+` expansion into the final formulas, appended to `out`.
+void expand_formula(const BuildContext& ctx, const PendingFormula& pending,
+                    std::vector<WeightedFormula>& out);
+
+/// One evidence database; nullopt when it had errors.
+std::optional<Database> build_database(BuildContext& ctx, const ast::Database& db);
+
+/// "P(A,B)" for messages.
+std::string atom_text(const std::string& pred, const std::vector<std::string>& args);
+/// "P(person, course!)" for messages.
+std::string signature_text(const Model& model, const PredicateInfo& p);
+
+}  // namespace ksmc::engine::detail

@@ -1,0 +1,144 @@
+// Evidence databases (DESIGN.md "Language" .db and "Semantics" world assumptions): atoms checked
+// against the declarations, constants into domains, contradictions reported.
+#include <map>
+
+#include "engine/model/builder_internal.hpp"
+#include "fmt/format.h"
+
+namespace ksmc::engine::detail {
+
+namespace {
+
+const char* truth_word(EvidenceAtom::Truth t) {
+  switch (t) {
+    case EvidenceAtom::Truth::True:
+      return "true";
+    case EvidenceAtom::Truth::False:
+      return "false";
+    case EvidenceAtom::Truth::Unknown:
+      break;
+  }
+  return "unknown";
+}
+
+std::string describe(const EvidenceAtom& a) {
+  if (a.soft_probability) return fmt::format("soft evidence {}", *a.soft_probability);
+  return truth_word(a.truth);
+}
+
+EvidenceAtom::Truth truth_of(ast::EvidenceAtom::Truth t) {
+  switch (t) {
+    case ast::EvidenceAtom::Truth::True:
+      return EvidenceAtom::Truth::True;
+    case ast::EvidenceAtom::Truth::False:
+      return EvidenceAtom::Truth::False;
+    case ast::EvidenceAtom::Truth::Unknown:
+      break;
+  }
+  return EvidenceAtom::Truth::Unknown;
+}
+
+}  // namespace
+
+std::optional<Database> build_database(BuildContext& ctx, const ast::Database& db) {
+  Database out;
+  out.loc = db.loc;
+  bool ok = true;
+  for (const ast::DomainDecl& d : db.domains) add_domain(ctx, d);
+
+  // Per predicate: seen with anything other than a hard false atom?
+  std::vector<bool> only_false(ctx.model.predicates.size(), true);
+  std::vector<bool> seen(ctx.model.predicates.size(), false);
+  // (pred, args) -> index into out.atoms, for contradictions.
+  std::map<std::pair<std::uint32_t, std::vector<ConstId>>, std::size_t> index_of;
+
+  for (const ast::EvidenceAtom& a : db.atoms) {
+    if (a.is_function) {
+      ctx.diags().error(a.loc, fmt::format("function mapping '{} = {}(...)': functions are not "
+                                           "supported yet",
+                                           a.function_value.name, a.predicate));
+      ok = false;
+      continue;
+    }
+    auto p = ctx.lookup_predicate(a.predicate, a.loc, "evidence for ");
+    if (!p || !ctx.check_arity(*p, a.args.size(), a.loc, "evidence: ")) {
+      ok = false;
+      continue;
+    }
+    ctx.pred_used[index(*p)] = true;
+    const PredicateInfo& info = ctx.model.predicate(*p);
+    EvidenceAtom atom;
+    atom.pred = *p;
+    atom.loc = a.loc;
+    bool args_ok = true;
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < a.args.size(); ++i) {
+      const ast::Term& t = a.args[i];
+      if (t.kind == ast::Term::Kind::Variable) {
+        ctx.diags().error(t.loc, fmt::format("'{}' in evidence starts with a lower-case letter, "
+                                             "so it is a variable; evidence needs constants "
+                                             "(upper-case, a digit, or \"quoted\")",
+                                             t.name));
+        args_ok = false;
+        continue;
+      }
+      if (t.kind == ast::Term::Kind::Function) {
+        ctx.diags().error(t.loc, fmt::format("function term '{}(...)' in evidence: functions are "
+                                             "not supported yet",
+                                             t.name));
+        args_ok = false;
+        continue;
+      }
+      ConstId c = ctx.model.constants.intern(t.name);
+      if (!ctx.add_constant(info.arg_types[i], c, t.loc)) args_ok = false;
+      atom.args.push_back(c);
+      names.push_back(t.name);
+    }
+    if (!args_ok) {
+      ok = false;
+      continue;
+    }
+    atom.truth = truth_of(a.truth);
+    if (a.soft) {
+      if (!(a.probability >= 0.0 && a.probability <= 1.0)) {
+        ctx.diags().error(
+            a.loc, fmt::format("soft evidence probability {} is not in [0, 1]", a.probability));
+        ok = false;
+        continue;
+      }
+      // Probability 0 or 1 is hard evidence (false / true); in between, a unit feature.
+      if (a.probability == 1.0) {
+        atom.truth = EvidenceAtom::Truth::True;
+      } else if (a.probability == 0.0) {
+        atom.truth = EvidenceAtom::Truth::False;
+      } else {
+        atom.truth = EvidenceAtom::Truth::Unknown;
+        atom.soft_probability = a.probability;
+      }
+    }
+    auto key = std::make_pair(index(*p), atom.args);
+    auto [it, fresh] = index_of.emplace(key, out.atoms.size());
+    if (!fresh) {
+      const EvidenceAtom& prev = out.atoms[it->second];
+      if (prev.truth == atom.truth && prev.soft_probability == atom.soft_probability) continue;
+      Diagnostic& d = ctx.diags().error(
+          a.loc, fmt::format("atom {} is given as {} and as {}", atom_text(info.name, names),
+                             describe(atom), describe(prev)));
+      d.notes.push_back({prev.loc, fmt::format("given as {} here", describe(prev))});
+      ok = false;
+      continue;
+    }
+    seen[index(*p)] = true;
+    if (atom.truth != EvidenceAtom::Truth::False || atom.soft_probability) {
+      only_false[index(*p)] = false;
+    }
+    out.atoms.push_back(std::move(atom));
+  }
+  for (std::size_t p = 0; p < seen.size(); ++p) {
+    if (seen[p] && only_false[p]) out.declared_closed.push_back(make_id<PredId>(p));
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
+}  // namespace ksmc::engine::detail

@@ -1,0 +1,119 @@
+// Alchemy's `*` (all sign combinations of the starred atoms) and `+x` (one formula, with its own
+// weight, per constant of x's type) expansions, done after all evidence has grown the domains.
+#include "engine/model/builder_internal.hpp"
+#include "fmt/format.h"
+
+namespace ksmc::engine::detail {
+
+namespace {
+
+Formula& at_path(Formula& f, const std::vector<std::uint32_t>& path) {
+  Formula* node = &f;
+  for (std::uint32_t i : path) node = &node->children.at(i);
+  return *node;
+}
+
+void substitute(Formula& f, std::uint32_t var, ConstId c) {
+  for (Term& t : f.terms) {
+    if (t.kind == Term::Kind::Variable && t.id == var) t = Term::constant(c);
+  }
+  for (Formula& child : f.children) substitute(child, var, c);
+}
+
+void renumber(Formula& f, const std::vector<std::uint32_t>& map) {
+  for (Term& t : f.terms) {
+    if (t.kind == Term::Kind::Variable) t.id = map[t.id];
+  }
+  for (std::uint32_t& v : f.bound) v = map[v];
+  for (Formula& child : f.children) renumber(child, map);
+}
+
+/// Removes the variables in `gone` (already substituted) and renumbers the rest in order.
+void drop_variables(WeightedFormula& wf, const std::vector<std::uint32_t>& gone) {
+  std::vector<bool> removed(wf.variables.size(), false);
+  for (std::uint32_t v : gone) removed[v] = true;
+  std::vector<std::uint32_t> map(wf.variables.size(), 0);
+  std::vector<Variable> kept;
+  for (std::size_t v = 0; v < wf.variables.size(); ++v) {
+    if (removed[v]) continue;
+    map[v] = static_cast<std::uint32_t>(kept.size());
+    kept.push_back(wf.variables[v]);
+  }
+  wf.variables = std::move(kept);
+  renumber(wf.formula, map);
+}
+
+void append_expansion(std::string& s, const std::string& part) {
+  if (!s.empty()) s += ' ';
+  s += part;
+}
+
+}  // namespace
+
+void expand_formula(const BuildContext& ctx, const PendingFormula& pending,
+                    std::vector<WeightedFormula>& out) {
+  // `*`: 2^k copies; sign '+' keeps the atom as written, '-' negates it.
+  std::vector<WeightedFormula> signed_copies;
+  const std::size_t k = pending.star_paths.size();
+  if (k == 0) {
+    signed_copies.push_back(pending.wf);
+  } else {
+    for (std::size_t mask = 0; mask < (std::size_t{1} << k); ++mask) {
+      WeightedFormula copy = pending.wf;
+      std::string signs;
+      for (std::size_t i = 0; i < k; ++i) {
+        const bool negated = (mask >> (k - 1 - i)) & 1U;
+        signs += negated ? '-' : '+';
+        if (!negated) continue;
+        Formula& atom = at_path(copy.formula, pending.star_paths[i]);
+        Formula neg;
+        neg.op = Formula::Op::Not;
+        neg.loc = atom.loc;
+        neg.children.push_back(std::move(atom));
+        atom = std::move(neg);
+      }
+      append_expansion(copy.expansion, "*signs=" + signs);
+      signed_copies.push_back(std::move(copy));
+    }
+  }
+  if (pending.plus_vars.empty()) {
+    for (WeightedFormula& wf : signed_copies) out.push_back(std::move(wf));
+    return;
+  }
+  // `+`: the cross product of the domains of the `+` variables, first variable slowest.
+  std::vector<const std::vector<ConstId>*> domains;
+  for (std::uint32_t v : pending.plus_vars) {
+    domains.push_back(&ctx.model.type(pending.wf.variables[v].type).domain);
+    if (domains.back()->empty()) return;  // an empty domain: no copies
+  }
+  for (const WeightedFormula& base : signed_copies) {
+    std::vector<std::size_t> pos(domains.size(), 0);
+    while (true) {
+      WeightedFormula copy = base;
+      std::vector<std::string> parts;
+      for (std::size_t i = 0; i < domains.size(); ++i) {
+        ConstId c = (*domains[i])[pos[i]];
+        std::uint32_t v = pending.plus_vars[i];
+        substitute(copy.formula, v, c);
+        parts.push_back(fmt::format("+{}={}", base.variables[v].name, ctx.model.constants.name(c)));
+      }
+      append_expansion(copy.expansion, fmt::format("{}", fmt::join(parts, ",")));
+      drop_variables(copy, pending.plus_vars);
+      out.push_back(std::move(copy));
+      // Odometer step; done when the first (slowest) position wraps around.
+      std::size_t i = domains.size();
+      bool done = true;
+      while (i > 0) {
+        --i;
+        if (++pos[i] < domains[i]->size()) {
+          done = false;
+          break;
+        }
+        pos[i] = 0;
+      }
+      if (done) break;
+    }
+  }
+}
+
+}  // namespace ksmc::engine::detail

@@ -1,0 +1,325 @@
+// From an AST formula statement to a typed model formula: scoped variables, type inference,
+// constants into domains, weights (DESIGN.md "Language" and "Semantics").
+#include <cmath>
+
+#include "engine/model/builder_internal.hpp"
+#include "engine/model/normal_form.hpp"
+#include "fmt/format.h"
+
+namespace ksmc::engine::detail {
+
+namespace {
+
+using Op = Formula::Op;
+
+struct VarInfo {
+  std::optional<TypeId> type;
+  SourceLoc typed_at;   ///< the use that fixed the type
+  SourceLoc first_use;  ///< first occurrence in an atom or equality
+  int uses = 0;
+  bool bound = false;
+  bool plus = false;
+};
+
+/// A term of an equality, kept until all atoms have typed the variables.
+struct EqSide {
+  Term term;
+  SourceLoc loc;
+  std::string name;
+};
+struct PendingEquality {
+  EqSide lhs, rhs;
+  SourceLoc loc;
+};
+
+class Converter {
+ public:
+  Converter(BuildContext& ctx, WeightedFormula& wf, PendingFormula& pending)
+      : ctx_(ctx), wf_(wf), pending_(pending) {
+    scopes_.emplace_back();
+  }
+
+  bool failed() const { return failed_; }
+
+  Formula convert(const ast::Formula& f) {
+    using Kind = ast::Formula::Kind;
+    Formula out;
+    out.loc = f.loc;
+    switch (f.kind) {
+      case Kind::Atom:
+        return convert_atom(f);
+      case Kind::Equal:
+      case Kind::NotEqual: {
+        out.op = Op::Equal;
+        if (f.args.size() != 2) {
+          fail(f.loc, "an equality needs exactly two terms");
+          return out;
+        }
+        EqSide sides[2];
+        for (int i = 0; i < 2; ++i) {
+          const ast::Term& t = f.args[i];
+          sides[i] = EqSide{term_of(t, std::nullopt), t.loc, t.name};
+          out.terms.push_back(sides[i].term);
+        }
+        equalities_.push_back(PendingEquality{sides[0], sides[1], f.loc});
+        if (f.kind == Kind::NotEqual) {
+          Formula n;
+          n.op = Op::Not;
+          n.loc = f.loc;
+          n.children.push_back(std::move(out));
+          return n;
+        }
+        return out;
+      }
+      case Kind::Not:
+      case Kind::And:
+      case Kind::Or:
+      case Kind::Implies:
+      case Kind::Iff: {
+        out.op = f.kind == Kind::Not       ? Op::Not
+                 : f.kind == Kind::And     ? Op::And
+                 : f.kind == Kind::Or      ? Op::Or
+                 : f.kind == Kind::Implies ? Op::Implies
+                                           : Op::Iff;
+        for (std::size_t i = 0; i < f.children.size(); ++i) {
+          path_.push_back(static_cast<std::uint32_t>(i));
+          out.children.push_back(convert(f.children[i]));
+          path_.pop_back();
+        }
+        return out;
+      }
+      case Kind::Exists:
+      case Kind::Forall: {
+        out.op = f.kind == Kind::Exists ? Op::Exists : Op::Forall;
+        scopes_.emplace_back();
+        for (const ast::Term& v : f.variables) {
+          if (v.kind != ast::Term::Kind::Variable) {
+            fail(v.loc, fmt::format("'{}' after {} is not a variable", v.name,
+                                    f.kind == Kind::Exists ? "EXIST" : "FORALL"));
+            continue;
+          }
+          std::uint32_t id = new_variable(v.name);
+          info_[id].bound = true;
+          scopes_.back()[v.name] = id;
+          out.bound.push_back(id);
+        }
+        path_.push_back(0);
+        out.children.push_back(convert(f.children.at(0)));
+        path_.pop_back();
+        scopes_.pop_back();
+        return out;
+      }
+    }
+    fail(f.loc, "malformed formula");
+    return out;
+  }
+
+  /// After the whole formula: types through equalities, untyped variables, single uses.
+  void finish() {
+    // Equalities pass types between variables until nothing changes.
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (const PendingEquality& eq : equalities_) {
+        auto* l = var_info(eq.lhs.term);
+        auto* r = var_info(eq.rhs.term);
+        if (l && r && l->type.has_value() != r->type.has_value()) {
+          VarInfo* from = l->type ? l : r;
+          VarInfo* to = l->type ? r : l;
+          to->type = from->type;
+          to->typed_at = eq.loc;
+          changed = true;
+        }
+      }
+    }
+    for (const PendingEquality& eq : equalities_) {
+      auto* l = var_info(eq.lhs.term);
+      auto* r = var_info(eq.rhs.term);
+      if (l && r && l->type && r->type && *l->type != *r->type) {
+        Diagnostic& d = ctx_.diags().error(
+            eq.loc, fmt::format("the two sides of '=' have different types: '{}' is '{}', '{}' is "
+                                "'{}'",
+                                eq.lhs.name, ctx_.model.type(*l->type).name, eq.rhs.name,
+                                ctx_.model.type(*r->type).name));
+        d.notes.push_back({l->typed_at, fmt::format("'{}' gets type '{}' here", eq.lhs.name,
+                                                    ctx_.model.type(*l->type).name)});
+        d.notes.push_back({r->typed_at, fmt::format("'{}' gets type '{}' here", eq.rhs.name,
+                                                    ctx_.model.type(*r->type).name)});
+        failed_ = true;
+      }
+      // A constant compared with a typed variable belongs to that type's domain.
+      for (auto [var_side, const_side] :
+           {std::pair{&eq.lhs, &eq.rhs}, std::pair{&eq.rhs, &eq.lhs}}) {
+        auto* v = var_info(var_side->term);
+        if (v && v->type && const_side->term.kind == Term::Kind::Constant) {
+          if (!ctx_.add_constant(*v->type, make_id<ConstId>(const_side->term.id), const_side->loc))
+            failed_ = true;
+        }
+      }
+    }
+    for (std::size_t i = 0; i < info_.size(); ++i) {
+      VarInfo& v = info_[i];
+      if (!v.type) {
+        fail(v.first_use.valid() ? v.first_use : wf_.loc,
+             fmt::format("cannot infer the type of variable '{}' (it is not an argument of any "
+                         "predicate)",
+                         wf_.variables[i].name));
+        continue;
+      }
+      wf_.variables[i].type = *v.type;
+      if (!v.bound && !v.plus && v.uses == 1) {
+        ctx_.diags().warning(
+            "single-variable", v.first_use,
+            fmt::format("variable '{}' occurs only once in this formula", wf_.variables[i].name));
+      }
+    }
+  }
+
+ private:
+  void fail(SourceLoc loc, std::string msg) {
+    ctx_.diags().error(loc, std::move(msg));
+    failed_ = true;
+  }
+
+  VarInfo* var_info(const Term& t) {
+    return t.kind == Term::Kind::Variable ? &info_[t.id] : nullptr;
+  }
+
+  std::uint32_t new_variable(const std::string& name) {
+    std::uint32_t id = static_cast<std::uint32_t>(wf_.variables.size());
+    wf_.variables.push_back(Variable{name, TypeId{}});
+    info_.emplace_back();
+    return id;
+  }
+
+  /// Resolves a term; `type` is the argument type when the term is an atom argument.
+  Term term_of(const ast::Term& t, std::optional<TypeId> type) {
+    switch (t.kind) {
+      case ast::Term::Kind::Function:
+        fail(t.loc,
+             fmt::format("function term '{}(...)': functions are not supported yet", t.name));
+        return Term::constant(ctx_.model.constants.intern(t.name));
+      case ast::Term::Kind::Constant: {
+        ConstId c = ctx_.model.constants.intern(t.name);
+        if (type && !ctx_.add_constant(*type, c, t.loc)) failed_ = true;
+        return Term::constant(c);
+      }
+      case ast::Term::Kind::Variable:
+        break;
+    }
+    if (t.exist_unique) {
+      fail(t.loc,
+           fmt::format("pracmln existential-unique variable '?{}' is not supported yet", t.name));
+    }
+    std::optional<std::uint32_t> id;
+    for (auto s = scopes_.rbegin(); s != scopes_.rend() && !id; ++s) {
+      auto it = s->find(t.name);
+      if (it != s->end()) id = it->second;
+    }
+    if (!id) {
+      id = new_variable(t.name);
+      scopes_.front()[t.name] = *id;
+    }
+    VarInfo& v = info_[*id];
+    ++v.uses;
+    if (!v.first_use.valid()) v.first_use = t.loc;
+    if (t.plus) {
+      if (v.bound) {
+        fail(t.loc, fmt::format("'+' on the quantified variable '{}' is not supported", t.name));
+      } else if (!v.plus) {
+        v.plus = true;
+        pending_.plus_vars.push_back(*id);
+      }
+    }
+    if (type) {
+      if (!v.type) {
+        v.type = type;
+        v.typed_at = t.loc;
+      } else if (*v.type != *type) {
+        Diagnostic& d = ctx_.diags().error(
+            t.loc, fmt::format("variable '{}' is used here as type '{}' but as type '{}' before",
+                               t.name, ctx_.model.type(*type).name, ctx_.model.type(*v.type).name));
+        d.notes.push_back({v.typed_at, fmt::format("'{}' is used as type '{}' here", t.name,
+                                                   ctx_.model.type(*v.type).name)});
+        failed_ = true;
+      }
+    }
+    return Term::var(*id);
+  }
+
+  Formula convert_atom(const ast::Formula& f) {
+    Formula out;
+    out.op = Op::Atom;
+    out.loc = f.loc;
+    auto p = ctx_.lookup_predicate(f.predicate, f.loc, "");
+    if (!p || !ctx_.check_arity(*p, f.args.size(), f.loc, "")) {
+      failed_ = true;
+      out.op = Op::True;
+      return out;
+    }
+    ctx_.pred_used[index(*p)] = true;
+    out.pred = *p;
+    const PredicateInfo& info = ctx_.model.predicate(*p);
+    for (std::size_t i = 0; i < f.args.size(); ++i) {
+      out.terms.push_back(term_of(f.args[i], info.arg_types[i]));
+    }
+    if (f.star) pending_.star_paths.push_back(path_);
+    return out;
+  }
+
+  BuildContext& ctx_;
+  WeightedFormula& wf_;
+  PendingFormula& pending_;
+  std::vector<VarInfo> info_;
+  std::vector<std::unordered_map<std::string, std::uint32_t>> scopes_;
+  std::vector<PendingEquality> equalities_;
+  std::vector<std::uint32_t> path_;
+  bool failed_ = false;
+};
+
+}  // namespace
+
+std::optional<PendingFormula> build_formula(BuildContext& ctx, const ast::FormulaDecl& decl,
+                                            std::uint32_t source_index) {
+  PendingFormula pending;
+  WeightedFormula& wf = pending.wf;
+  wf.loc = decl.loc;
+  wf.source_index = source_index;
+  wf.hard = decl.hard;
+  wf.fixed = decl.fixed;
+  wf.has_weight = decl.has_weight;
+  Converter conv(ctx, wf, pending);
+  wf.formula = conv.convert(decl.formula);
+  conv.finish();
+
+  bool weight_ok = true;
+  if (decl.has_weight && !decl.hard) {
+    auto w = evaluate_weight(decl.weight, ctx.diags());
+    if (!w) {
+      weight_ok = false;
+    } else if (std::isnan(*w)) {
+      ctx.diags().error(decl.weight.loc, "weight is not a number");
+      weight_ok = false;
+    } else if (std::isinf(*w)) {
+      // +inf: a hard formula; -inf (log(0)): the formula is hard false, i.e. its negation hard.
+      wf.hard = true;
+      if (*w < 0) {
+        Formula neg;
+        neg.op = Op::Not;
+        neg.loc = wf.formula.loc;
+        neg.children.push_back(std::move(wf.formula));
+        wf.formula = std::move(neg);
+        // A `*` atom is now one level deeper.
+        for (auto& path : pending.star_paths) path.insert(path.begin(), 0);
+      }
+    } else {
+      wf.weight = *w;
+    }
+  } else if (!decl.has_weight) {
+    wf.weight = ctx.options().default_weight;
+  }
+  if (conv.failed() || !weight_ok) return std::nullopt;
+  wf.text = print_formula(ctx.model, wf);
+  return pending;
+}
+
+}  // namespace ksmc::engine::detail
