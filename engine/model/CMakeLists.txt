@@ -7,6 +7,7 @@ add_library(ksmc_model
   expansion.cpp
   evidence_builder.cpp
   weight_expr.cpp
+  model_text.cpp
 )
 ksmc_target_defaults(ksmc_model)
 target_link_libraries(ksmc_model PUBLIC ksmc::grammar PRIVATE fmt::fmt)

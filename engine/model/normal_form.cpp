@@ -198,14 +198,7 @@ std::string print_term(const Model& model, const WeightedFormula& wf, const Term
     if (t.id < wf.variables.size()) return wf.variables[t.id].name;
     return "v" + std::to_string(t.id);
   }
-  const std::string& name = model.constants.name(make_id<ConstId>(t.id));
-  if (plain_constant_name(name)) return name;
-  std::string out = "\"";
-  for (char c : name) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
+  return print_constant(model.constants.name(make_id<ConstId>(t.id)));
 }
 
 void print(const Model& model, const WeightedFormula& wf, const Formula& f, std::string& out) {
@@ -277,6 +270,16 @@ void print(const Model& model, const WeightedFormula& wf, const Formula& f, std:
 }
 
 }  // namespace
+
+std::string print_constant(const std::string& name) {
+  if (plain_constant_name(name)) return name;
+  std::string out = "\"";
+  for (char c : name) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
 
 Formula to_nnf(const Formula& f) { return nnf(f, false); }
 

@@ -31,4 +31,8 @@ Model split_weights_over_clauses(const Model& model);
 std::string print_formula(const Model& model, const WeightedFormula& wf, const Formula& f);
 std::string print_formula(const Model& model, const WeightedFormula& wf);
 
+/// A constant as it must be written in a .mln/.db to be read back: as is when it starts
+/// upper-case or with a digit and has only letters, digits, `_`, `-` and `'`; else "quoted".
+std::string print_constant(const std::string& name);
+
 }  // namespace ksmc::engine
