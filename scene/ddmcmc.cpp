@@ -1,0 +1,207 @@
+#include "scene/ddmcmc.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "scene/pnp.hpp"
+
+namespace ksmc::scene {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Gaussian noise on a pose: rotation by exp(omega), omega ~ N(0, sr^2 I) (axis-angle, table
+/// frame, about the box centre), translation + N(0, st^2 I).
+Pose perturb(const Pose& pose, double sr, double st, std::mt19937_64& rng) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const Eigen::Vector3d omega(sr * n01(rng), sr * n01(rng), sr * n01(rng));
+  const Eigen::Vector3d dt(st * n01(rng), st * n01(rng), st * n01(rng));
+  Pose out = pose;
+  const double angle = omega.norm();
+  if (angle > 0)
+    out.linear() = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() * pose.linear();
+  out.translation() += dt;
+  return out;
+}
+
+DdmcmcState make_state(std::vector<Pose> poses, double log_likelihood, PriorEvaluation&& prior) {
+  DdmcmcState s;
+  s.poses = std::move(poses);
+  s.evidence = std::move(prior.evidence);
+  s.log_likelihood = log_likelihood;
+  s.log_prior = prior.log_prior;
+  s.violation = std::move(prior.violation);
+  return s;
+}
+
+}  // namespace
+
+std::string DdmcmcOptions::validate() const {
+  if (candidates < 1) return "candidates: must be at least 1";
+  if (!(noise_scale > 0) || !std::isfinite(noise_scale))
+    return "noise_scale: must be a positive number";
+  return {};
+}
+
+double log_sum_exp(std::span<const double> values) {
+  double m = -kInf;
+  for (double v : values) m = std::max(m, v);
+  if (m == -kInf) return -kInf;
+  if (m == kInf) return kInf;
+  double s = 0;
+  for (double v : values) s += std::exp(v - m);
+  return m + std::log(s);
+}
+
+double log_acceptance_ratio(double log_posterior_current, double log_posterior_proposal,
+                            std::span<const double> log_w_candidates, double log_w_current,
+                            std::size_t best) {
+  if (log_posterior_proposal == -kInf) return -kInf;
+  if (log_posterior_current == -kInf) return kInf;
+  std::vector<double> all(log_w_candidates.begin(), log_w_candidates.end());
+  all.push_back(log_w_current);
+  const double log_denominator = log_sum_exp(all);
+  const double log_q_forward = log_w_candidates[best] - log_denominator;  // Q(M_{t+1}|M_t)
+  const double log_q_backward = log_w_current - log_denominator;          // Q(M_t|M_{t+1})
+  return (log_posterior_proposal + log_q_backward) - (log_posterior_current + log_q_forward);
+}
+
+DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, ScenePrior& prior,
+                        const DdmcmcOptions& options) {
+  if (auto e = options.validate(); !e.empty()) throw std::invalid_argument("ddmcmc: " + e);
+  const auto t_start = Clock::now();
+  const std::size_t n_obj = scene.objects.size();
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  DdmcmcResult result;
+
+  std::vector<Pose> poses;
+  for (const auto& o : scene.objects) poses.push_back(o.pose_table);
+  std::vector<double> object_ll(n_obj);
+  for (std::size_t i = 0; i < n_obj; ++i)
+    object_ll[i] = likelihood.object_log_likelihood(i, poses[i]);
+  double total_ll = 0;
+  for (double v : object_ll) total_ll += v;
+  {
+    auto t0 = Clock::now();
+    PriorEvaluation pe = prior.evaluate(poses);
+    result.seconds_prior += seconds_since(t0);
+    result.initial = make_state(poses, total_ll, std::move(pe));
+  }
+  DdmcmcState current = result.initial;
+  result.best = current;
+  std::string current_key = evidence_key(current.evidence);
+
+  // The data-driven candidates do not depend on the chain state: fit them once.
+  std::vector<std::optional<Pose>> pnp(n_obj);
+  if (options.pnp_candidate)
+    for (std::size_t i = 0; i < n_obj; ++i)
+      pnp[i] = pnp_pose(scene, i, scene.objects[i].pose_table);
+
+  std::vector<std::vector<Pose>> cand_poses;
+  std::vector<double> log_w;
+  std::vector<double> cand_object_ll;
+  for (std::uint32_t t = 0; t < options.iterations && n_obj > 0; ++t) {
+    auto t0 = Clock::now();
+    DdmcmcStep step;
+    cand_poses.clear();
+    log_w.clear();
+    cand_object_ll.clear();
+    std::size_t pnp_index = std::numeric_limits<std::size_t>::max();
+    if (options.moves == MoveMode::PerObject) {
+      const std::size_t i = t % n_obj;
+      step.object = static_cast<int>(i);
+      const auto& sig = scene.objects[i].proposal;
+      const double rest = total_ll - object_ll[i];
+      for (std::uint32_t k = 0; k < options.candidates; ++k) {
+        std::vector<Pose> c = current.poses;
+        c[i] = perturb(current.poses[i], options.noise_scale * sig.rot_rad,
+                       options.noise_scale * sig.trans_m, rng);
+        const double ll = likelihood.object_log_likelihood(i, c[i]);
+        cand_object_ll.push_back(ll);
+        log_w.push_back(rest + ll);
+        cand_poses.push_back(std::move(c));
+      }
+      if (pnp[i]) {
+        std::vector<Pose> c = current.poses;
+        c[i] = *pnp[i];
+        const double ll = likelihood.object_log_likelihood(i, c[i]);
+        pnp_index = log_w.size();
+        cand_object_ll.push_back(ll);
+        log_w.push_back(rest + ll);
+        cand_poses.push_back(std::move(c));
+      }
+    } else {
+      for (std::uint32_t k = 0; k < options.candidates; ++k) {
+        std::vector<Pose> c(n_obj);
+        for (std::size_t i = 0; i < n_obj; ++i) {
+          const auto& sig = scene.objects[i].proposal;
+          c[i] = perturb(current.poses[i], options.noise_scale * sig.rot_rad,
+                         options.noise_scale * sig.trans_m, rng);
+        }
+        log_w.push_back(likelihood.log_likelihood(c));
+        cand_poses.push_back(std::move(c));
+      }
+      bool any_pnp = false;
+      std::vector<Pose> c = current.poses;
+      for (std::size_t i = 0; i < n_obj; ++i)
+        if (pnp[i]) c[i] = *pnp[i], any_pnp = true;
+      if (any_pnp) {
+        pnp_index = log_w.size();
+        log_w.push_back(likelihood.log_likelihood(c));
+        cand_poses.push_back(std::move(c));
+      }
+    }
+    const auto best =
+        static_cast<std::size_t>(std::max_element(log_w.begin(), log_w.end()) - log_w.begin());
+    step.pnp_best = best == pnp_index;
+    step.proposal_log_likelihood = log_w[best];
+    result.seconds_likelihood += seconds_since(t0);
+
+    t0 = Clock::now();
+    PriorEvaluation pe = prior.evaluate(cand_poses[best]);
+    result.seconds_prior += seconds_since(t0);
+    step.proposal_log_prior = pe.log_prior;
+    const std::string key = evidence_key(pe.evidence);
+    step.evidence_changed = key != current_key;
+    step.log_acceptance = log_acceptance_ratio(current.log_posterior(), log_w[best] + pe.log_prior,
+                                               log_w, current.log_likelihood, best);
+    // Always draw u so the random stream does not depend on the outcome of earlier steps.
+    const double u = uniform(rng);
+    step.accepted = step.log_acceptance >= 0 || std::log(u) < step.log_acceptance;
+    if (step.accepted) {
+      ++result.accepted;
+      if (options.moves == MoveMode::PerObject) {
+        object_ll[static_cast<std::size_t>(step.object)] = cand_object_ll[best];
+        total_ll = log_w[best];
+      } else {
+        for (std::size_t i = 0; i < n_obj; ++i)
+          object_ll[i] = likelihood.object_log_likelihood(i, cand_poses[best][i]);
+        total_ll = log_w[best];
+      }
+      current = make_state(std::move(cand_poses[best]), total_ll, std::move(pe));
+      current_key = key;
+      if (current.log_posterior() > result.best.log_posterior()) {
+        result.best = current;
+        result.best_iteration = static_cast<int>(t);
+      }
+    }
+    step.log_likelihood = current.log_likelihood;
+    step.log_prior = current.log_prior;
+    result.steps.push_back(step);
+  }
+  result.last = current;
+  result.seconds = seconds_since(t_start);
+  return result;
+}
+
+}  // namespace ksmc::scene
