@@ -22,6 +22,7 @@ add_library(ksmc_scene
   overlay.cpp
   report.cpp
   analyze.cpp
+  evidence_key.cpp
 )
 add_library(ksmc::scene ALIAS ksmc_scene)
 ksmc_target_defaults(ksmc_scene)

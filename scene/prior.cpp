@@ -21,17 +21,6 @@ std::string MlnPriorOptions::validate() const {
   return {};
 }
 
-std::string evidence_key(const SceneEvidence& ev) {
-  std::string key;
-  key.reserve(2 * ev.num_bodies + 3 * ev.num_bodies * ev.num_bodies + 8);
-  key.append(std::to_string(ev.num_bodies)).push_back(':');
-  for (const auto* v : {&ev.stable, &ev.hover, &ev.contact, &ev.intersect, &ev.higher}) {
-    for (auto b : *v) key.push_back(b ? '1' : '0');
-    key.push_back('|');
-  }
-  return key;
-}
-
 MlnScenePrior::MlnScenePrior(const Scene& scene, const SceneModel& model, MlnPriorOptions options)
     : scene_(scene), model_(model), options_(std::move(options)) {
   if (auto e = options_.validate(); !e.empty()) throw PriorError("scene prior options: " + e);
