@@ -24,21 +24,31 @@ class InferenceError : public std::runtime_error {
 
 /// Options shared by the samplers.
 struct SamplerOptions {
-  std::uint64_t seed = 1;          ///< base seed; chain k uses a seed derived from (seed, k)
-  std::uint32_t samples = 1000;    ///< samples per chain kept after burn-in
-  std::uint32_t burn_in = 100;     ///< samples per chain discarded first
-  std::uint32_t chains = 1;        ///< independent chains (R-hat needs >= 2)
-  std::uint32_t threads = 1;       ///< worker threads for the chains
-  double max_seconds = 0;          ///< wall-clock bound, 0 = none; stops early and says so
+  std::uint64_t seed = 1;        ///< base seed; chain k uses a seed derived from (seed, k)
+  std::uint32_t samples = 1000;  ///< samples per chain kept after burn-in
+  std::uint32_t burn_in = 100;   ///< samples per chain discarded first
+  std::uint32_t chains = 1;      ///< independent chains (R-hat needs >= 2)
+  std::uint32_t threads = 1;     ///< worker threads for the chains
+  double max_seconds = 0;        ///< wall-clock bound, 0 = none; stops early and says so
   const std::atomic<bool>* cancel = nullptr;  ///< set to true to stop (Ctrl-C); may be null
   /// Called with the fraction done (0..1) from time to time; may be empty. Thread-safe calls.
   std::function<void(double)> progress;
+  /// Connected components with at most 2^exact_below_bits states (blocks counted as blocks) are
+  /// solved by exact enumeration instead of being sampled, and components without features
+  /// analytically; the chains run on the rest. 0 = sample every component (used by the
+  /// statistical tests of the samplers themselves).
+  std::uint32_t exact_below_bits = 12;
   /// Returns the name of the first invalid field with a reason, or empty.
   [[nodiscard]] std::string validate() const;
 };
 
 struct ExactOptions {
-  std::uint32_t max_component_atoms = 26;  ///< refuse components with more unknown atoms
+  /// Refuse components with more than 2^max_component_atoms states: a component of free atoms
+  /// may have at most this many atoms; a mutex block of k atoms counts as log2(k) (or log2(k+1)
+  /// for at-most-one) atoms, since it is enumerated as one variable. At most 40.
+  std::uint32_t max_component_atoms = 26;
+  /// Returns the name of the first invalid field with a reason, or empty.
+  [[nodiscard]] std::string validate() const;
 };
 
 struct McSatOptions {
@@ -46,9 +56,14 @@ struct McSatOptions {
   // SampleSAT (Wei, Erenrich & Selman 2004): WalkSAT moves with probability walksat_probability,
   // else simulated-annealing moves at `temperature`.
   double walksat_probability = 0.5;
-  double walksat_noise = 0.5;     ///< probability of a random literal in a WalkSAT move
-  double temperature = 0.5;       ///< simulated-annealing temperature (in weight units)
-  std::uint32_t max_flips = 0;    ///< SampleSAT flips per sample; 0 = 10 * atoms, at least 1000
+  double walksat_noise = 0.5;  ///< probability of a random literal in a WalkSAT move
+  double temperature = 0.5;    ///< simulated-annealing temperature (in weight units)
+  /// SampleSAT moves per sample; 0 = automatic: flips_per_atom * (sampled atoms), at least 1000.
+  std::uint32_t max_flips = 0;
+  double flips_per_atom = 4.0;  ///< used when max_flips = 0
+  /// WalkSAT moves allowed to find the initial state satisfying the hard features, per try
+  /// (0 = 100 * clauses, at least 100,000); 10 tries from fresh random states.
+  std::uint64_t init_flips = 0;
   [[nodiscard]] std::string validate() const;
 };
 
@@ -74,11 +89,11 @@ struct InferenceResult {
   std::uint64_t samples = 0;      ///< total kept samples over all chains (0 for exact)
   std::uint32_t chains = 0;
   double seconds = 0;
-  bool converged = true;          ///< R-hat below 1.1 (samplers) or exact
+  bool converged = true;                                   ///< R-hat below 1.1 (samplers) or exact
   double rhat = std::numeric_limits<double>::quiet_NaN();  ///< max over atoms, NaN if one chain
   double min_ess = std::numeric_limits<double>::quiet_NaN();
-  bool stopped_early = false;     ///< time bound or cancel
-  std::string message;            ///< human-readable note, e.g. "stopped after 2.0 s"
+  bool stopped_early = false;  ///< time bound or cancel
+  std::string message;         ///< human-readable note, e.g. "stopped after 2.0 s"
 };
 
 struct MapResult {
@@ -90,6 +105,17 @@ struct MapResult {
   bool stopped_early = false;
   std::string message;
 };
+
+/// The seed of chain (or try) `stream` derived from a base seed (SplitMix64 mixing).
+std::uint64_t derive_chain_seed(std::uint64_t seed, std::uint64_t stream);
+
+/// Sum of the weights of the soft features violated by `state` (indexed by AtomId), and the
+/// number of violated hard features: MaxWalkSAT's objective, for checking a MAP state.
+struct StateCost {
+  double cost = 0;
+  std::uint64_t hard_violations = 0;
+};
+StateCost evaluate_state(const GroundNetwork& net, const std::vector<std::uint8_t>& state);
 
 InferenceResult infer_exact(const GroundNetwork& net, const ExactOptions& options = {});
 InferenceResult infer_mcsat(const GroundNetwork& net, const McSatOptions& options = {});

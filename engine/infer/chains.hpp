@@ -1,0 +1,49 @@
+#pragma once
+/// Running independent Markov chains on threads, pooling their samples, and convergence figures
+/// (Gelman-Rubin R-hat across chains, effective sample size by batch means).
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/infer/inference.hpp"
+
+namespace ksmc::engine::infer_detail {
+
+/// One chain of a sampler. step() advances it by one sample; current() gives the value of each
+/// atom in that sample: an indicator, or a Rao-Blackwellized conditional probability.
+class Chain {
+ public:
+  virtual ~Chain() = default;
+  virtual void step() = 0;
+  /// Indexed by atom; only the tracked atoms are read.
+  [[nodiscard]] virtual std::span<const double> current() const = 0;
+};
+
+/// Builds chain `chain` with its own seed; called on the worker thread that runs it.
+using ChainFactory = std::function<std::unique_ptr<Chain>(std::uint32_t chain, std::uint64_t seed)>;
+
+struct SamplingOutcome {
+  std::vector<double> mean;   ///< per atom; only tracked atoms are set
+  std::uint64_t samples = 0;  ///< kept samples over all chains
+  std::uint32_t chains = 0;
+  double rhat = std::numeric_limits<double>::quiet_NaN();
+  double min_ess = std::numeric_limits<double>::quiet_NaN();
+  bool stopped_early = false;
+  std::string stop_reason;  ///< "time bound" or "cancelled"
+  double seconds = 0;
+};
+
+/// Runs options.chains chains (burn_in + samples steps each) on min(threads, chains) threads.
+/// Chain k gets seed derive_seed(options.seed, k), so results depend on the seed only, not on the
+/// thread count (unless a time bound or cancel stops chains early). R-hat and ESS are computed
+/// over `diagnosed` atoms (a subset of `tracked`). Throws InferenceError when stopped before
+/// any sample was kept, or rethrows the first exception of a chain.
+SamplingOutcome run_chains(const SamplerOptions& options, std::size_t num_atoms,
+                           std::span<const std::uint32_t> tracked,
+                           std::span<const std::uint32_t> diagnosed, const ChainFactory& factory);
+
+}  // namespace ksmc::engine::infer_detail

@@ -1,0 +1,26 @@
+#pragma once
+/// A start state for the samplers that satisfies every hard feature: random values, unit
+/// propagation over the hard clauses, then WalkSAT on the hard clauses (restarting from a fresh
+/// random state when a try runs out of flips).
+
+#include <cstdint>
+#include <span>
+
+#include "engine/infer/rng.hpp"
+#include "engine/infer/sample_sat.hpp"
+
+namespace ksmc::engine::infer_detail {
+
+struct HardInitOptions {
+  std::uint64_t flips = 0;  ///< WalkSAT moves per try; 0 = 100 * clauses, at least 100,000
+  std::uint32_t tries = 10;
+  double noise = 0.5;
+};
+
+/// Leaves `sat` in a state satisfying the hard features among `features` (atoms outside `atoms`
+/// keep their values) with no clause active. Throws InferenceError if none is found.
+void init_hard_satisfying(SatState& sat, const GroundNetwork& net, Rng& rng,
+                          std::span<const std::uint32_t> atoms,
+                          std::span<const std::uint32_t> features, const HardInitOptions& options);
+
+}  // namespace ksmc::engine::infer_detail

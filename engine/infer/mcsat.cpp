@@ -1,0 +1,111 @@
+// MC-SAT (Poon & Domingos 2006, "Sound and efficient inference with probabilistic and
+// deterministic dependencies", Table 1) with SampleSAT as the near-uniform sampler of the slice.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "engine/infer/chains.hpp"
+#include "engine/infer/hard_init.hpp"
+#include "engine/infer/inference.hpp"
+#include "engine/infer/plan.hpp"
+#include "engine/infer/sample_sat.hpp"
+
+namespace ksmc::engine {
+namespace {
+
+using namespace infer_detail;
+
+class McSatChain final : public Chain {
+ public:
+  McSatChain(const GroundNetwork& net, const SamplingPlan& plan, const McSatOptions& options,
+             std::uint64_t seed)
+      : net_(&net), plan_(&plan), sat_(net), rng_(seed), cur_(net.num_atoms(), 0.0) {
+    for (std::uint32_t f : plan.features) {
+      const GroundFeature& feat = net.feature(f);
+      if (feat.hard) {
+        hard_.push_back(f);
+      } else if (feat.weight > 0) {
+        soft_.push_back(f);
+        // A satisfied feature is enforced with probability 1 - e^{-w} (the slice of Table 1).
+        select_.push_back(-std::expm1(-feat.weight));
+      }
+    }
+    params_.walksat_probability = options.walksat_probability;
+    params_.noise = options.walksat_noise;
+    params_.temperature = options.temperature;
+    params_.flips =
+        options.max_flips > 0
+            ? options.max_flips
+            : std::max<std::uint64_t>(
+                  1000, static_cast<std::uint64_t>(std::ceil(
+                            options.flips_per_atom * static_cast<double>(plan.atoms.size()))));
+    HardInitOptions init;
+    init.flips = options.init_flips;
+    init.noise = options.walksat_noise;
+    init_hard_satisfying(sat_, net, rng_, plan.atoms, plan.features, init);
+  }
+
+  void step() override {
+    sat_.clear_active();
+    for (std::uint32_t f : hard_) sat_.activate_feature(f);
+    for (std::size_t i = 0; i < soft_.size(); ++i) {
+      // Draw first so the random stream does not depend on the state's satisfaction pattern
+      // in an order-sensitive way; then enforce only satisfied features.
+      if (rng_.uniform() < select_[i] && sat_.feature_satisfied(soft_[i])) {
+        sat_.activate_feature(soft_[i]);
+      }
+    }
+    sat_.sample(rng_, params_, plan_->atoms);
+    for (std::uint32_t a : plan_->atoms) cur_[a] = sat_.value(a) ? 1.0 : 0.0;
+  }
+
+  [[nodiscard]] std::span<const double> current() const override { return cur_; }
+
+ private:
+  const GroundNetwork* net_;
+  const SamplingPlan* plan_;
+  SatState sat_;
+  Rng rng_;
+  std::vector<double> cur_;
+  std::vector<std::uint32_t> hard_, soft_;
+  std::vector<double> select_;
+  SampleSatParams params_;
+};
+
+}  // namespace
+
+InferenceResult infer_mcsat(const GroundNetwork& net, const McSatOptions& options) {
+  if (std::string err = options.validate(); !err.empty()) {
+    throw InferenceError("invalid MC-SAT options: " + err);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  SamplingPlan plan = make_plan(net, options.sampler.exact_below_bits);
+  InferenceResult result;
+  result.method = "mcsat";
+  result.marginals = plan.exact_marginals;
+  result.chains = options.sampler.chains;
+  if (plan.atoms.empty()) {
+    result.message = "every connected component solved exactly; no sampling needed";
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return result;
+  }
+  SamplingOutcome out =
+      run_chains(options.sampler, net.num_atoms(), plan.atoms, plan.query_atoms,
+                 [&](std::uint32_t, std::uint64_t seed) -> std::unique_ptr<Chain> {
+                   return std::make_unique<McSatChain>(net, plan, options, seed);
+                 });
+  for (std::uint32_t a : plan.atoms) result.marginals[a] = out.mean[a];
+  result.samples = out.samples;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.rhat = out.rhat;
+  result.min_ess = out.min_ess;
+  result.converged = std::isnan(out.rhat) || out.rhat < 1.1;
+  result.stopped_early = out.stopped_early;
+  result.message = std::to_string(out.samples) + " MC-SAT samples in " +
+                   std::to_string(out.chains) + " chain(s)" + plan_note(plan);
+  if (out.stopped_early) result.message += "; stopped early (" + out.stop_reason + ")";
+  return result;
+}
+
+}  // namespace ksmc::engine

@@ -1,0 +1,30 @@
+#pragma once
+/// What a sampler samples: the components too large for exact enumeration. The others are solved
+/// exactly (small ones by enumeration, featureless ones analytically) before the chains start.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/ground/ground_network.hpp"
+
+namespace ksmc::engine::infer_detail {
+
+struct SamplingPlan {
+  std::vector<std::uint32_t> atoms;        ///< atoms of sampled components, ascending
+  std::vector<std::uint32_t> features;     ///< features of sampled components, ascending
+  std::vector<std::uint32_t> query_atoms;  ///< sampled atoms that are query atoms (diagnosed)
+  std::vector<double> exact_marginals;     ///< per atom; set for atoms not sampled
+  std::size_t exact_components = 0;
+  std::size_t sampled_components = 0;
+};
+
+/// Splits the network. Throws InferenceError when the evidence violates a hard formula, when a
+/// constant hard feature is false, or when an exactly solved component has no state satisfying
+/// its hard features.
+SamplingPlan make_plan(const GroundNetwork& net, std::uint32_t exact_below_bits);
+
+/// "; 3 of 5 components solved exactly" style note for result messages (empty if none).
+std::string plan_note(const SamplingPlan& plan);
+
+}  // namespace ksmc::engine::infer_detail

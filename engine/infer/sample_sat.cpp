@@ -1,0 +1,300 @@
+#include "engine/infer/sample_sat.hpp"
+
+#include <array>
+
+namespace ksmc::engine::infer_detail {
+
+SatState::SatState(const GroundNetwork& net)
+    : net_(&net),
+      occ_(net),
+      values_(net.num_atoms(), 0),
+      ntrue_(net.num_clauses(), 0),
+      active_(net.num_clauses(), 0),
+      unsat_pos_(net.num_clauses(), kNone),
+      block_true_(net.num_blocks(), kNone) {
+  assign(canonical_state(net));
+}
+
+void SatState::assign(std::span<const std::uint8_t> values) {
+  values_.assign(values.begin(), values.end());
+  for (std::size_t c = 0; c < net_->num_clauses(); ++c) {
+    std::uint32_t n = 0;
+    for (Literal l : net_->clause(c)) n += l.holds(values_[index(l.atom())] != 0) ? 1 : 0;
+    ntrue_[c] = n;
+  }
+  for (std::size_t b = 0; b < net_->num_blocks(); ++b) {
+    block_true_[b] = kNone;
+    for (AtomId a : net_->block_atoms(b)) {
+      if (values_[index(a)] != 0) block_true_[b] = index(a);
+    }
+  }
+  std::vector<std::uint32_t> was(active_list_);
+  clear_active();
+  for (std::uint32_t c : was) {
+    active_[c] = 1;
+    active_list_.push_back(c);
+    if (ntrue_[c] == 0) {
+      unsat_pos_[c] = static_cast<std::uint32_t>(unsat_.size());
+      unsat_.push_back(c);
+    }
+  }
+}
+
+bool SatState::feature_satisfied(std::uint32_t f) const {
+  const GroundFeature& feat = net_->feature(f);
+  for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) {
+    if (ntrue_[c] == 0) return false;
+  }
+  return true;
+}
+
+void SatState::clear_active() {
+  for (std::uint32_t c : active_list_) active_[c] = 0;
+  for (std::uint32_t c : unsat_) unsat_pos_[c] = kNone;
+  active_list_.clear();
+  unsat_.clear();
+}
+
+void SatState::activate_feature(std::uint32_t f) {
+  const GroundFeature& feat = net_->feature(f);
+  for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) {
+    if (active_[c] != 0) continue;
+    active_[c] = 1;
+    active_list_.push_back(c);
+    if (ntrue_[c] == 0) {
+      unsat_pos_[c] = static_cast<std::uint32_t>(unsat_.size());
+      unsat_.push_back(c);
+    }
+  }
+}
+
+void SatState::flip(std::uint32_t atom) {
+  const bool now = values_[atom] == 0;
+  values_[atom] = now ? 1 : 0;
+  for (std::uint32_t e : occ_.of(atom)) {
+    const std::uint32_t c = e >> 1;
+    if (now != ((e & 1u) != 0)) {
+      if (ntrue_[c]++ == 0 && active_[c] != 0) {
+        std::uint32_t pos = unsat_pos_[c];
+        std::uint32_t last = unsat_.back();
+        unsat_[pos] = last;
+        unsat_pos_[last] = pos;
+        unsat_.pop_back();
+        unsat_pos_[c] = kNone;
+      }
+    } else if (--ntrue_[c] == 0 && active_[c] != 0) {
+      unsat_pos_[c] = static_cast<std::uint32_t>(unsat_.size());
+      unsat_.push_back(c);
+    }
+  }
+  std::uint32_t b = net_->atom_block(make_id<AtomId>(atom));
+  if (b != GroundNetwork::kNoBlock) {
+    if (now) {
+      block_true_[b] = atom;
+    } else if (block_true_[b] == atom) {
+      block_true_[b] = kNone;
+    }
+  }
+  if (recording_) undo_.push_back(atom);
+}
+
+void SatState::apply(const Move& m) {
+  flip(m.first);
+  if (m.second != kNone) flip(m.second);
+}
+
+int SatState::delta_single(std::uint32_t atom) const {
+  const bool now = values_[atom] == 0;
+  int d = 0;
+  for (std::uint32_t e : occ_.of(atom)) {
+    const std::uint32_t c = e >> 1;
+    if (active_[c] == 0) continue;
+    if (now != ((e & 1u) != 0)) {
+      d -= ntrue_[c] == 0 ? 1 : 0;
+    } else {
+      d += ntrue_[c] == 1 ? 1 : 0;
+    }
+  }
+  return d;
+}
+
+int SatState::delta(const Move& m) {
+  if (m.second == kNone) return delta_single(m.first);
+  const bool rec = recording_;
+  recording_ = false;
+  int d = delta_single(m.first);
+  flip(m.first);
+  d += delta_single(m.second);
+  flip(m.first);
+  recording_ = rec;
+  return d;
+}
+
+Move SatState::make_literal_true(Literal l, Rng& rng) const {
+  const std::uint32_t x = index(l.atom());
+  const std::uint32_t b = net_->atom_block(l.atom());
+  if (b == GroundNetwork::kNoBlock) return {x, kNone};
+  const bool want = !l.negated();
+  const std::uint32_t t = block_true_[b];
+  if (want) return t == kNone ? Move{x, kNone} : Move{t, x};
+  // x is true and must become false.
+  if (!net_->block(b).exactly_one) return {x, kNone};
+  auto atoms = net_->block_atoms(b);
+  if (atoms.size() < 2) return {};
+  std::uint32_t y = index(atoms[rng.below(static_cast<std::uint32_t>(atoms.size() - 1))]);
+  if (y == x) y = index(atoms.back());
+  return {x, y};
+}
+
+Move SatState::random_move(std::uint32_t x, Rng& rng) const {
+  const std::uint32_t b = net_->atom_block(make_id<AtomId>(x));
+  if (b == GroundNetwork::kNoBlock) return {x, kNone};
+  const std::uint32_t t = block_true_[b];
+  if (values_[x] == 0) return t == kNone ? Move{x, kNone} : Move{t, x};
+  if (!net_->block(b).exactly_one) return {x, kNone};
+  // x is the true atom of an exactly-one block: move truth to another atom.
+  auto atoms = net_->block_atoms(b);
+  if (atoms.size() < 2) return {};
+  std::uint32_t y = index(atoms[rng.below(static_cast<std::uint32_t>(atoms.size() - 1))]);
+  if (y == x) y = index(atoms.back());
+  return {x, y};
+}
+
+void SatState::walksat_move(Rng& rng, double noise) {
+  const std::uint32_t c = unsat_[rng.below(static_cast<std::uint32_t>(unsat_.size()))];
+  auto lits = net_->clause(c);
+  Move best;
+  if (rng.chance(noise)) {
+    best = make_literal_true(lits[rng.below(static_cast<std::uint32_t>(lits.size()))], rng);
+  } else {
+    int best_d = 0;
+    std::uint32_t ties = 0;
+    for (Literal l : lits) {
+      Move m = make_literal_true(l, rng);
+      if (m.empty()) continue;
+      int d = delta(m);
+      if (best.empty() || d < best_d) {
+        best = m;
+        best_d = d;
+        ties = 1;
+      } else if (d == best_d && rng.below(++ties) == 0) {
+        best = m;  // reservoir choice among equally good moves
+      }
+    }
+  }
+  if (!best.empty()) apply(best);
+}
+
+bool SatState::solve(Rng& rng, std::uint64_t max_flips, double noise) {
+  for (std::uint64_t i = 0; i < max_flips && !unsat_.empty(); ++i) walksat_move(rng, noise);
+  return unsat_.empty();
+}
+
+void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::uint32_t> movable) {
+  if (movable.empty()) return;
+  // e^{-d/T} for d = 1..kTable; more broken clauses are never accepted in practice.
+  constexpr int kTable = 16;
+  std::array<double, kTable + 1> accept{};
+  for (int d = 1; d <= kTable; ++d) accept[d] = std::exp(-d / p.temperature);
+  undo_.clear();
+  recording_ = true;
+  const auto n = static_cast<std::uint32_t>(movable.size());
+  for (std::uint64_t step = 0; step < p.flips; ++step) {
+    if (!unsat_.empty() && rng.chance(p.walksat_probability)) {
+      walksat_move(rng, p.noise);
+    } else {
+      Move m = random_move(movable[rng.below(n)], rng);
+      if (m.empty()) continue;
+      int d = delta(m);
+      if (d <= 0 || (d <= kTable && rng.uniform() < accept[d])) apply(m);
+    }
+    if (unsat_.empty()) undo_.clear();
+  }
+  recording_ = false;
+  // Back to the last satisfying state of the walk.
+  for (auto it = undo_.rbegin(); it != undo_.rend(); ++it) flip(*it);
+  undo_.clear();
+}
+
+void SatState::randomize_with_propagation(Rng& rng, std::span<const std::uint32_t> atoms) {
+  const GroundNetwork& net = *net_;
+  std::vector<std::uint8_t> v(values_);
+  std::vector<std::uint8_t> seen_block(net.num_blocks(), 0);
+  for (std::uint32_t x : atoms) {
+    std::uint32_t b = net.atom_block(make_id<AtomId>(x));
+    if (b == GroundNetwork::kNoBlock) {
+      v[x] = rng.chance(0.5) ? 1 : 0;
+    } else if (seen_block[b] == 0) {
+      seen_block[b] = 1;
+      auto ba = net.block_atoms(b);
+      auto k = static_cast<std::uint32_t>(ba.size());
+      std::uint32_t pick = rng.below(net.block(b).exactly_one ? k : k + 1);
+      for (std::uint32_t i = 0; i < k; ++i) v[index(ba[i])] = i == pick ? 1 : 0;
+    }
+  }
+  // Unit propagation over hard clauses; 0 = open, 1 = false, 2 = true.
+  std::vector<std::uint8_t> fixed(net.num_atoms(), 0);
+  std::vector<std::uint32_t> queue;
+  auto fix = [&](std::uint32_t x, bool val) {
+    if (fixed[x] != 0) return;
+    fixed[x] = val ? 2 : 1;
+    queue.push_back(x);
+  };
+  auto is_hard = [&](std::size_t c) { return net.feature(net.clause_feature(c)).hard; };
+  for (std::size_t c = 0; c < net.num_clauses(); ++c) {
+    auto lits = net.clause(c);
+    if (lits.size() == 1 && is_hard(c)) fix(index(lits[0].atom()), !lits[0].negated());
+  }
+  for (std::size_t qi = 0; qi < queue.size(); ++qi) {
+    const std::uint32_t x = queue[qi];
+    std::uint32_t b = net.atom_block(make_id<AtomId>(x));
+    if (b != GroundNetwork::kNoBlock && fixed[x] == 2) {
+      for (AtomId y : net.block_atoms(b)) fix(index(y), index(y) == x);
+    }
+    for (std::uint32_t e : occ_.of(x)) {
+      const std::uint32_t c = e >> 1;
+      if (!is_hard(c)) continue;
+      std::uint32_t open = 0;
+      Literal last{};
+      bool sat = false;
+      for (Literal l : net.clause(c)) {
+        std::uint8_t s = fixed[index(l.atom())];
+        if (s == 0) {
+          ++open;
+          last = l;
+        } else if (l.holds(s == 2)) {
+          sat = true;
+          break;
+        }
+      }
+      if (!sat && open == 1) fix(index(last.atom()), !last.negated());
+    }
+  }
+  // Apply fixed values, keeping every block consistent.
+  for (std::uint32_t x : queue) v[x] = fixed[x] == 2 ? 1 : 0;
+  for (std::size_t b = 0; b < net.num_blocks(); ++b) {
+    auto ba = net.block_atoms(b);
+    std::uint32_t fixed_true = kNone, count = 0;
+    for (AtomId y : ba) {
+      if (fixed[index(y)] == 2 && fixed_true == kNone) fixed_true = index(y);
+      count += v[index(y)];
+    }
+    if (fixed_true != kNone) {
+      for (AtomId y : ba) v[index(y)] = index(y) == fixed_true ? 1 : 0;
+    } else if (count != 1 && (count > 1 || net.block(b).exactly_one)) {
+      // Propagation set the chosen atom false: pick another that is not fixed false.
+      std::vector<std::uint32_t> open;
+      for (AtomId y : ba) {
+        v[index(y)] = 0;
+        if (fixed[index(y)] == 0) open.push_back(index(y));
+      }
+      if (net.block(b).exactly_one) {
+        if (open.empty()) open.push_back(index(ba[0]));  // conflict: WalkSAT will report it
+        v[open[rng.below(static_cast<std::uint32_t>(open.size()))]] = 1;
+      }
+    }
+  }
+  assign(v);
+}
+
+}  // namespace ksmc::engine::infer_detail

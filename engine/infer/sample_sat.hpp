@@ -1,0 +1,83 @@
+#pragma once
+/// Clause-level state for MC-SAT: an assignment, true literals per clause, a set of active
+/// (enforced) clauses and the list of active clauses that are false. Provides the moves of
+/// WalkSAT and SampleSAT (Wei, Erenrich & Selman 2004), always respecting mutex blocks: a move in
+/// an exactly-one block swaps its true atom, never leaving the block with zero or two true atoms.
+
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/ground/ground_network.hpp"
+#include "engine/infer/rng.hpp"
+#include "engine/infer/world_state.hpp"
+
+namespace ksmc::engine::infer_detail {
+
+/// Up to two atom flips applied in order (a block swap turns the old atom off first).
+struct Move {
+  std::uint32_t first = kNone, second = kNone;
+  [[nodiscard]] bool empty() const { return first == kNone; }
+};
+
+struct SampleSatParams {
+  double walksat_probability = 0.5;  ///< WalkSAT move when some active clause is false
+  double noise = 0.5;                ///< random literal in a WalkSAT move
+  double temperature = 0.5;          ///< SA: a move breaking d clauses is taken w.p. e^{-d/T}
+  std::uint64_t flips = 1000;        ///< moves per sample
+};
+
+class SatState {
+ public:
+  explicit SatState(const GroundNetwork& net);
+
+  void assign(std::span<const std::uint8_t> values);
+  [[nodiscard]] const std::vector<std::uint8_t>& values() const { return values_; }
+  [[nodiscard]] bool value(std::uint32_t atom) const { return values_[atom] != 0; }
+  [[nodiscard]] bool feature_satisfied(std::uint32_t f) const;
+
+  /// Deactivates every clause.
+  void clear_active();
+  /// Enforces all clauses of feature f.
+  void activate_feature(std::uint32_t f);
+  [[nodiscard]] std::size_t num_false_active() const { return unsat_.size(); }
+
+  /// Random state on `atoms` (blocks: a uniformly chosen true atom, or none for at-most-one),
+  /// then unit propagation over the hard clauses (a hard unit clause fixes its atom; a hard clause
+  /// with one open literal left fixes that one; a true block atom fixes the others false).
+  void randomize_with_propagation(Rng& rng, std::span<const std::uint32_t> atoms);
+
+  /// WalkSAT on the active clauses until none is false or `max_flips` moves were made.
+  /// Returns true when all active clauses hold.
+  bool solve(Rng& rng, std::uint64_t max_flips, double noise);
+
+  /// SampleSAT from the current state (which must satisfy the active clauses): `params.flips`
+  /// moves, each a WalkSAT move (with probability walksat_probability, when a clause is false)
+  /// or a simulated-annealing move on a random atom of `movable`. Ends in the last visited state
+  /// that satisfies every active clause, so the result is never the first solution found but a
+  /// state of a long walk through (and near) the satisfying set.
+  void sample(Rng& rng, const SampleSatParams& params, std::span<const std::uint32_t> movable);
+
+ private:
+  void flip(std::uint32_t atom);
+  void apply(const Move& m);
+  [[nodiscard]] int delta_single(std::uint32_t atom) const;
+  int delta(const Move& m);
+  Move make_literal_true(Literal l, Rng& rng) const;
+  Move random_move(std::uint32_t atom, Rng& rng) const;
+  void walksat_move(Rng& rng, double noise);
+
+  const GroundNetwork* net_;
+  Occurrences occ_;
+  std::vector<std::uint8_t> values_;
+  std::vector<std::uint32_t> ntrue_;
+  std::vector<std::uint8_t> active_;
+  std::vector<std::uint32_t> active_list_;
+  std::vector<std::uint32_t> unsat_, unsat_pos_;
+  std::vector<std::uint32_t> block_true_;
+  std::vector<std::uint32_t> undo_;
+  bool recording_ = false;
+};
+
+}  // namespace ksmc::engine::infer_detail

@@ -1,0 +1,139 @@
+#include "engine/infer/world_state.hpp"
+
+namespace ksmc::engine::infer_detail {
+
+Occurrences::Occurrences(const GroundNetwork& net) : begin_(net.num_atoms() + 1, 0) {
+  for (std::size_t c = 0; c < net.num_clauses(); ++c) {
+    for (Literal l : net.clause(c)) ++begin_[index(l.atom()) + 1];
+  }
+  for (std::size_t a = 0; a < net.num_atoms(); ++a) begin_[a + 1] += begin_[a];
+  occ_.resize(begin_.back());
+  std::vector<std::uint32_t> fill(begin_.begin(), begin_.end() - 1);
+  for (std::size_t c = 0; c < net.num_clauses(); ++c) {
+    for (Literal l : net.clause(c)) {
+      occ_[fill[index(l.atom())]++] =
+          (static_cast<std::uint32_t>(c) << 1) | (l.negated() ? 1u : 0u);
+    }
+  }
+}
+
+std::vector<std::uint8_t> canonical_state(const GroundNetwork& net) {
+  std::vector<std::uint8_t> v(net.num_atoms(), 0);
+  for (std::size_t b = 0; b < net.num_blocks(); ++b) {
+    auto atoms = net.block_atoms(b);
+    if (net.block(b).exactly_one && !atoms.empty()) v[index(atoms[0])] = 1;
+  }
+  return v;
+}
+
+WorldState::WorldState(const GroundNetwork& net)
+    : net_(&net),
+      occ_(net),
+      ntrue_(net.num_clauses(), 0),
+      sat_clauses_(net.num_features(), 0),
+      num_clauses_(net.num_features(), 0),
+      violated_pos_(net.num_features(), kNone),
+      block_true_(net.num_blocks(), kNone) {
+  for (std::size_t f = 0; f < net.num_features(); ++f) {
+    const GroundFeature& feat = net.feature(f);
+    num_clauses_[f] = feat.clause_end - feat.clause_begin;
+    if (!feat.hard) total_soft_ += feat.weight;
+  }
+  assign(canonical_state(net));
+}
+
+void WorldState::assign(std::span<const std::uint8_t> values) {
+  values_.assign(values.begin(), values.end());
+  recompute();
+}
+
+void WorldState::recompute() {
+  const GroundNetwork& net = *net_;
+  for (std::size_t c = 0; c < net.num_clauses(); ++c) {
+    std::uint32_t n = 0;
+    for (Literal l : net.clause(c)) n += l.holds(values_[index(l.atom())] != 0) ? 1 : 0;
+    ntrue_[c] = n;
+  }
+  score_ = 0;
+  hard_violations_ = 0;
+  violated_.clear();
+  for (std::size_t f = 0; f < net.num_features(); ++f) {
+    const GroundFeature& feat = net.feature(f);
+    std::uint32_t s = 0;
+    for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) s += ntrue_[c] > 0 ? 1 : 0;
+    sat_clauses_[f] = s;
+    violated_pos_[f] = kNone;
+    if (s == num_clauses_[f]) {
+      if (!feat.hard) score_ += feat.weight;
+    } else {
+      if (feat.hard) ++hard_violations_;
+      violated_pos_[f] = static_cast<std::uint32_t>(violated_.size());
+      violated_.push_back(static_cast<std::uint32_t>(f));
+    }
+  }
+  for (std::size_t b = 0; b < net.num_blocks(); ++b) {
+    block_true_[b] = kNone;
+    for (AtomId a : net.block_atoms(b)) {
+      if (values_[index(a)] != 0) block_true_[b] = index(a);
+    }
+  }
+}
+
+void WorldState::set_feature_status(std::uint32_t f, bool was_sat, bool now_sat) {
+  if (was_sat == now_sat) return;
+  const GroundFeature& feat = net_->feature(f);
+  if (now_sat) {
+    if (feat.hard) {
+      --hard_violations_;
+    } else {
+      score_ += feat.weight;
+    }
+    std::uint32_t pos = violated_pos_[f];
+    std::uint32_t last = violated_.back();
+    violated_[pos] = last;
+    violated_pos_[last] = pos;
+    violated_.pop_back();
+    violated_pos_[f] = kNone;
+  } else {
+    if (feat.hard) {
+      ++hard_violations_;
+    } else {
+      score_ -= feat.weight;
+    }
+    violated_pos_[f] = static_cast<std::uint32_t>(violated_.size());
+    violated_.push_back(f);
+  }
+}
+
+void WorldState::flip(std::uint32_t atom) {
+  const bool now = values_[atom] == 0;
+  values_[atom] = now ? 1 : 0;
+  for (std::uint32_t e : occ_.of(atom)) {
+    const std::uint32_t c = e >> 1;
+    const bool lit_true = now != ((e & 1u) != 0);
+    std::uint32_t f = net_->clause_feature(c);
+    if (lit_true) {
+      if (ntrue_[c]++ == 0) {
+        bool was = sat_clauses_[f] == num_clauses_[f];
+        ++sat_clauses_[f];
+        set_feature_status(f, was, sat_clauses_[f] == num_clauses_[f]);
+      }
+    } else {
+      if (--ntrue_[c] == 0) {
+        bool was = sat_clauses_[f] == num_clauses_[f];
+        --sat_clauses_[f];
+        set_feature_status(f, was, false);
+      }
+    }
+  }
+  std::uint32_t b = net_->atom_block(make_id<AtomId>(atom));
+  if (b != GroundNetwork::kNoBlock) {
+    if (now) {
+      block_true_[b] = atom;
+    } else if (block_true_[b] == atom) {
+      block_true_[b] = kNone;
+    }
+  }
+}
+
+}  // namespace ksmc::engine::infer_detail
