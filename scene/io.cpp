@@ -185,6 +185,12 @@ Scene parse_scene(const std::string& json_text, const std::string& name) {
     const auto pos = what.find("syntax error");
     throw SceneError(fmt::format("{}:{}:{}: invalid JSON: {}", name, line, col,
                                  pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const json::exception& e) {
+    // E.g. a number too large for a double (1e400): not finite.
+    std::string what = e.what();
+    const auto pos = what.find(']');
+    throw SceneError(fmt::format("{}: invalid JSON: {}", name,
+                                 pos == std::string::npos ? what : what.substr(pos + 2)));
   }
   const JsonReader r(name);
   r.expect_object(
