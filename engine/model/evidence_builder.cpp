@@ -38,6 +38,38 @@ EvidenceAtom::Truth truth_of(ast::EvidenceAtom::Truth t) {
   return EvidenceAtom::Truth::Unknown;
 }
 
+/// `!`/`?` arguments: at most one true atom per block (the other arguments fixed). Two true
+/// atoms in one block contradict the declaration.
+bool check_mutex(BuildContext& ctx, const Database& db) {
+  bool ok = true;
+  std::map<std::pair<std::uint32_t, std::vector<ConstId>>, std::size_t> block_of;
+  for (std::size_t i = 0; i < db.atoms.size(); ++i) {
+    const EvidenceAtom& a = db.atoms[i];
+    if (a.truth != EvidenceAtom::Truth::True) continue;
+    const PredicateInfo& info = ctx.model.predicate(a.pred);
+    for (std::size_t pos = 0; pos < info.arity(); ++pos) {
+      if (info.arg_constraints[pos] == ArgConstraint::None) continue;
+      std::vector<ConstId> key = a.args;
+      key[pos] = invalid_id<ConstId>();
+      key.push_back(make_id<ConstId>(pos));
+      auto [it, fresh] = block_of.emplace(std::make_pair(index(a.pred), key), i);
+      if (fresh) continue;
+      const EvidenceAtom& prev = db.atoms[it->second];
+      auto text = [&](const EvidenceAtom& e) {
+        std::vector<std::string> names;
+        for (ConstId c : e.args) names.push_back(ctx.model.constants.name(c));
+        return atom_text(info.name, names);
+      };
+      Diagnostic& d = ctx.diags().error(
+          a.loc, fmt::format("{} and {} are both true, but '{}' allows one true atom per block",
+                             text(a), text(prev), signature_text(ctx.model, info)));
+      d.notes.push_back({prev.loc, fmt::format("{} is given as true here", text(prev))});
+      ok = false;
+    }
+  }
+  return ok;
+}
+
 }  // namespace
 
 std::optional<Database> build_database(BuildContext& ctx, const ast::Database& db) {
@@ -137,6 +169,7 @@ std::optional<Database> build_database(BuildContext& ctx, const ast::Database& d
   for (std::size_t p = 0; p < seen.size(); ++p) {
     if (seen[p] && only_false[p]) out.declared_closed.push_back(make_id<PredId>(p));
   }
+  if (!check_mutex(ctx, out)) ok = false;
   if (!ok) return std::nullopt;
   return out;
 }

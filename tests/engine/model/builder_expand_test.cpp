@@ -211,6 +211,21 @@ TEST(BuilderEvidence, SoftEvidenceAndDomainsAndSeveralDatabases) {
   EXPECT_EQ(r.built->model.types[0].domain.size(), 3u);  // A, B, Z
 }
 
+TEST(BuilderEvidence, TwoTrueAtomsInOneMutexBlock) {
+  MlnBuilder m;
+  m.pred("Outcome", {"throw", "face!"}, at(1, 1));
+  m.soft(1, atom("Outcome", {var("t"), var("f")}), at(2, 1));
+  auto r = build(m, {db({ev("Outcome", {cst("T1"), cst("F1")}, '+', at(1, 1)),
+                         ev("Outcome", {cst("T2"), cst("F1")}, '+', at(2, 1)),
+                         ev("Outcome", {cst("T1"), cst("F2")}, '-', at(3, 1)),
+                         ev("Outcome", {cst("T1"), cst("F3")}, '+', at(4, 1))})});
+  EXPECT_FALSE(r.built);
+  EXPECT_EQ(r.diags, (std::vector<std::string>{
+                         "4:1: error: Outcome(T1,F3) and Outcome(T1,F1) are both true, but "
+                         "'Outcome(throw, face!)' allows one true atom per block",
+                         "  1:1: note: Outcome(T1,F1) is given as true here"}));
+}
+
 TEST(BuilderQuery, ResolvesAndReportsErrors) {
   MlnBuilder m = one_pred();
   m.pred("R", {"t", "t"}, at(4, 1));
