@@ -7,6 +7,7 @@ add_library(ksmc_cli STATIC
   ground_command.cpp
   infer_command.cpp
   scene_command.cpp
+  evidence_flags.cpp
   scene_analyze_command.cpp
 )
 ksmc_target_defaults(ksmc_cli)

@@ -12,7 +12,11 @@
 namespace ksmc::scene {
 namespace {
 
-std::string mm(double metres) { return fmt::format("{:.2f} mm", metres * 1000.0); }
+// Millimetres with two decimals; values that round to zero print as 0.00 (never -0.00).
+std::string mm(double metres) {
+  const double v = metres * 1000.0;
+  return fmt::format("{:.2f} mm", std::abs(v) < 0.005 ? 0.0 : v);
+}
 
 // Contact kind from the number of vertices of either box that lie on the other one (within the
 // pair's gap plus 0.5 mm): 1 vertex, 2 on one edge, 3 or more on a face; none: crossing edges.

@@ -1,0 +1,23 @@
+#pragma once
+/// The command-line flags of scene::EvidenceOptions, registered in one place for every scene
+/// subcommand that computes evidence (`scene evidence`, `scene analyze`).
+
+#include <string>
+
+#include "scene/evidence.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace ksmc::cli {
+
+/// Adds --contact-distance, --intersect-depth (metres), --vertical-angle (degrees),
+/// --higher-margin (metres) and --higher (centre-above-top | centre), writing into `options`
+/// (which must outlive parsing). Defaults are those of EvidenceOptions.
+void add_evidence_flags(CLI::App& cmd, scene::EvidenceOptions& options);
+
+/// One line describing the options, e.g. for --explain output.
+std::string describe_evidence_options(const scene::EvidenceOptions& options);
+
+}  // namespace ksmc::cli
