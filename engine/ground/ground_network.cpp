@@ -1,5 +1,6 @@
 #include "engine/ground/ground_network.hpp"
 
+#include <algorithm>
 #include <numeric>
 
 namespace ksmc::engine {
@@ -27,6 +28,28 @@ std::uint32_t GroundNetwork::add_feature(double weight, bool hard, bool negated,
   for (const auto& c : clauses) {
     literals_.insert(literals_.end(), c.begin(), c.end());
     clause_begin_.push_back(static_cast<std::uint32_t>(literals_.size()));
+    clause_feature_.push_back(f);
+  }
+  feat.clause_end = static_cast<std::uint32_t>(num_clauses());
+  features_.push_back(feat);
+  return f;
+}
+
+std::uint32_t GroundNetwork::add_feature_flat(double weight, bool hard, bool negated,
+                                              std::uint32_t source,
+                                              std::span<const Literal> literals,
+                                              std::span<const std::uint32_t> ends) {
+  auto f = static_cast<std::uint32_t>(features_.size());
+  GroundFeature feat;
+  feat.weight = weight;
+  feat.hard = hard;
+  feat.negated = negated;
+  feat.source = source;
+  feat.clause_begin = static_cast<std::uint32_t>(num_clauses());
+  const auto base = static_cast<std::uint32_t>(literals_.size());
+  literals_.insert(literals_.end(), literals.begin(), literals.end());
+  for (std::uint32_t e : ends) {
+    clause_begin_.push_back(base + e);
     clause_feature_.push_back(f);
   }
   feat.clause_end = static_cast<std::uint32_t>(num_clauses());

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/ids.hpp"
@@ -30,11 +31,11 @@ struct Literal {
 
 /// A ground feature: satisfied iff every one of its clauses has a true literal.
 struct GroundFeature {
-  double weight = 0.0;          ///< >= 0 for soft features; ignored when hard
+  double weight = 0.0;  ///< >= 0 for soft features; ignored when hard
   bool hard = false;
-  bool negated = false;         ///< stored as the negation of the source formula (weight < 0)
-  std::uint32_t source = 0;     ///< index into Model::formulas (or kSoftEvidence / kPriorUnit)
-  std::uint32_t clause_begin = 0, clause_end = 0;  ///< range in clause table
+  bool negated = false;      ///< stored as the negation of the source formula (weight < 0)
+  std::uint32_t source = 0;  ///< index into Model::formulas (or kSoftEvidence / kPriorUnit)
+  std::uint32_t clause_begin = 0, clause_end = 0;              ///< range in clause table
   static constexpr std::uint32_t kSoftEvidence = 0xFFFFFFFEu;  ///< soft evidence unit feature
 };
 
@@ -47,8 +48,8 @@ struct MutexBlock {
 
 struct GroundStats {
   std::uint64_t evidence_atoms = 0;
-  std::uint64_t query_atoms = 0;     ///< unknown atoms that are reported
-  std::uint64_t hidden_atoms = 0;    ///< unknown, open-world, not queried (summed out)
+  std::uint64_t query_atoms = 0;            ///< unknown atoms that are reported
+  std::uint64_t hidden_atoms = 0;           ///< unknown, open-world, not queried (summed out)
   std::uint64_t groundings_considered = 0;  ///< candidate bindings enumerated
   std::uint64_t groundings_satisfied = 0;   ///< dropped: true by evidence
   std::uint64_t groundings_false = 0;       ///< dropped: false by evidence (soft only)
@@ -56,6 +57,20 @@ struct GroundStats {
   std::vector<std::uint64_t> clauses_per_formula;
   double seconds = 0;
   std::uint64_t peak_bytes = 0;
+  // Added by the grounder (all by Model::formulas index unless said otherwise):
+  /// All groundings of the formula (product of its free variables' domain sizes).
+  std::vector<double> groundings_per_formula;
+  /// Groundings true under the evidence (dropped; soft ones add their weight to log_constant).
+  std::vector<double> true_by_evidence_per_formula;
+  /// Groundings false under the evidence (dropped; for a hard formula these are violations).
+  std::vector<std::uint64_t> false_by_evidence_per_formula;
+  /// Candidate bindings grounded in full (the rest were known true from the joins).
+  std::vector<std::uint64_t> considered_per_formula;
+  std::uint64_t soft_evidence_features = 0;  ///< unit features of soft evidence `p atom`
+  std::uint64_t mutex_forced_atoms = 0;      ///< atoms fixed false by a true atom of their block
+  /// Unknown atoms in no feature and no block, left out of the network; each multiplies the
+  /// sum over worlds by 2 and so adds log 2 to log_constant.
+  double unconstrained_atoms_outside = 0;
 };
 
 class GroundNetwork {
@@ -109,8 +124,10 @@ class GroundNetwork {
   }
 
   /// log of the factor that does not depend on the unknown atoms: sum of weights of groundings
-  /// satisfied by evidence, plus the w of every sign-normalized (negated) feature. Together with
-  /// the network's own log partition function this gives log sum_y exp(sum_i w_i n_i(e, y)).
+  /// satisfied by evidence, plus the w of every sign-normalized (negated) feature, plus log 2 for
+  /// every unknown atom left out of the network (in no feature and no block; see
+  /// GroundStats::unconstrained_atoms_outside). Together with the network's own log partition
+  /// function this gives log sum_y exp(sum_i w_i n_i(e, y)), y over all non-evidence atoms.
   [[nodiscard]] double log_constant() const { return log_constant_; }
 
   [[nodiscard]] const GroundStats& stats() const { return stats_; }
@@ -127,6 +144,10 @@ class GroundNetwork {
   /// Adds a feature with the given clauses (each clause a list of literals); returns its index.
   std::uint32_t add_feature(double weight, bool hard, bool negated, std::uint32_t source,
                             const std::vector<std::vector<Literal>>& clauses);
+  /// Same, from flat literals: clause k is literals[ends[k-1] .. ends[k]) (ends[-1] = 0).
+  std::uint32_t add_feature_flat(double weight, bool hard, bool negated, std::uint32_t source,
+                                 std::span<const Literal> literals,
+                                 std::span<const std::uint32_t> ends);
   void add_block(std::span<const AtomId> atoms, bool exactly_one);
   void add_log_constant(double c) { log_constant_ += c; }
   GroundStats& mutable_stats() { return stats_; }

@@ -3,6 +3,7 @@
 /// See DESIGN.md "Semantics" and "Grounding".
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,15 +23,63 @@ struct GroundOptions {
   std::vector<PredId> closed_world;
   std::vector<PredId> open_world;
   /// When false, a hard formula falsified by evidence does not add an error; the network is
-  /// marked (GroundNetwork::evidence_violates_hard) instead. Used by the scene prior.
+  /// marked (GroundNetwork::evidence_violates_hard) instead. Used by the scene prior. Grounding
+  /// then stops at the first violation: the returned network is incomplete and only
+  /// evidence_violates_hard()/hard_violation() are meaningful (the world has probability 0).
   bool hard_violation_is_error = true;
   /// Report every unknown atom of a query predicate, also those in no ground feature
   /// (their marginal is 0.5, or set by their mutex block).
   bool include_unconstrained_query_atoms = true;
+  /// Upper bound on the atoms created by enumerating domains (the atoms of the query patterns
+  /// with include_unconstrained_query_atoms, and the blocks of open-world mutex predicates).
+  std::uint64_t max_atoms = 20'000'000;
+  /// Upper bound on the ground clauses of one grounding (existential quantifiers expanded over
+  /// their domains and converted to CNF); past it, an error at the formula.
+  std::uint64_t max_clauses_per_grounding = 100'000;
+
+  /// Name of the first invalid field with the reason, or empty.
+  [[nodiscard]] std::string validate() const;
+};
+
+namespace detail {
+struct GrounderModel;
+}
+
+/// Grounds one model against many databases: the per-model work (constant positions, the CNF
+/// of every formula) is done once in the constructor, so each ground() call costs only what its
+/// evidence and formulas need (the scene backend grounds a small model every MCMC iteration).
+/// The model must outlive the Grounder. ground() is const and may run on several threads.
+class Grounder {
+ public:
+  explicit Grounder(const Model& model);
+  ~Grounder();
+  Grounder(Grounder&&) noexcept;
+  Grounder& operator=(Grounder&&) noexcept;
+
+  /// As the free function ground() below.
+  [[nodiscard]] std::optional<GroundNetwork> ground(const Database& db,
+                                                    const std::vector<QueryPattern>& query,
+                                                    const GroundOptions& options,
+                                                    grammar::Diagnostics& diags) const;
+
+ private:
+  std::unique_ptr<detail::GrounderModel> impl_;
 };
 
 /// Grounds `model` against `db` for the given query. Returns nullopt after adding located
 /// errors to diags (hard formula violated by evidence, impossible mutex block, size bound).
+///
+/// World assumptions (as Alchemy): predicates of the query patterns are open-world; within such
+/// a predicate the atoms matching a pattern are query atoms and its other non-evidence atoms are
+/// hidden (open-world, summed out, not reported). Otherwise a predicate is closed-world when
+/// listed in options.closed_world, declared `*pred` (Tuffy), listed in db.declared_closed, or
+/// when any of its atoms appears in the evidence -- unless listed in options.open_world; all
+/// other predicates are open-world and hidden. Evidence atoms (true/false) are fixed even in
+/// query predicates; `?atom` and soft evidence `p atom` make one atom unknown.
+///
+/// Features: one per grounding that the evidence leaves undecided (formula-level semantics),
+/// sign-normalized (w < 0: stored as !F with -w, w added to log_constant). Soft evidence is a
+/// unit feature with weight log(p / (1 - p)), source GroundFeature::kSoftEvidence.
 std::optional<GroundNetwork> ground(const Model& model, const Database& db,
                                     const std::vector<QueryPattern>& query,
                                     const GroundOptions& options, grammar::Diagnostics& diags);
