@@ -16,13 +16,16 @@ namespace ksmc::grammar::ast {
 struct Term {
   enum class Kind { Variable, Constant, Function };
   Kind kind = Kind::Variable;
-  std::string name;         ///< variable/constant name; for quoted constants without the quotes
-  bool quoted = false;      ///< constant written as "..."
-  bool plus = false;        ///< Alchemy `+x`: one weight per constant of x
+  std::string name;           ///< variable/constant name; for quoted constants without the quotes
+  bool quoted = false;        ///< constant written as "..."
+  bool plus = false;          ///< Alchemy `+x`: one weight per constant of x
   bool exist_unique = false;  ///< pracmln `?x` variable marker (PRACGrammar), kept for diagnostics
-  std::vector<Term> args;   ///< Function arguments
-  SourceLoc loc;
-  friend bool operator==(const Term&, const Term&) = default;
+  std::vector<Term> args;     ///< Function arguments
+  SourceLoc loc;  ///< ignored by == (as for Formula), so parse -> print -> re-parse compares
+  friend bool operator==(const Term& a, const Term& b) {
+    return a.kind == b.kind && a.name == b.name && a.quoted == b.quoted && a.plus == b.plus &&
+           a.exist_unique == b.exist_unique && a.args == b.args;
+  }
 };
 
 /// A formula node. N-ary And/Or hold >= 2 children in source order; Implies/Iff exactly 2
@@ -44,8 +47,8 @@ struct Formula {
   SourceLoc loc;  ///< first token of the node (ignored by ==)
 
   friend bool operator==(const Formula& a, const Formula& b) {
-    return a.kind == b.kind && a.predicate == b.predicate && a.args == b.args &&
-           a.star == b.star && a.children == b.children && a.variables == b.variables;
+    return a.kind == b.kind && a.predicate == b.predicate && a.args == b.args && a.star == b.star &&
+           a.children == b.children && a.variables == b.variables;
   }
 };
 
@@ -54,9 +57,9 @@ struct Formula {
 struct Expr {
   enum class Kind { Number, Neg, Add, Sub, Mul, Div, Call };
   Kind kind = Kind::Number;
-  double value = 0;       ///< Number
-  std::string function;   ///< Call
-  std::vector<Expr> args; ///< operands / call arguments
+  double value = 0;        ///< Number
+  std::string function;    ///< Call
+  std::vector<Expr> args;  ///< operands / call arguments
   SourceLoc loc;
   friend bool operator==(const Expr& a, const Expr& b) {
     return a.kind == b.kind && a.value == b.value && a.function == b.function && a.args == b.args;
@@ -66,7 +69,7 @@ struct Expr {
 /// `person = {Anna, Bob}` or `t = {1,...,20}` (in .mln or ProbCog .db).
 struct DomainDecl {
   std::string type;
-  std::vector<Term> constants;   ///< explicit constants (empty for a pure range)
+  std::vector<Term> constants;  ///< explicit constants (empty for a pure range)
   bool is_range = false;
   long long range_begin = 0, range_end = 0;  ///< inclusive integer range
   SourceLoc loc;
@@ -136,10 +139,14 @@ struct Statement {
   friend bool operator==(const Statement& a, const Statement& b) {
     if (a.kind != b.kind) return false;
     switch (a.kind) {
-      case Kind::Domain: return a.domain == b.domain;
-      case Kind::Predicate: return a.predicate == b.predicate;
-      case Kind::Function: return a.function == b.function;
-      case Kind::Formula: return a.formula == b.formula;
+      case Kind::Domain:
+        return a.domain == b.domain;
+      case Kind::Predicate:
+        return a.predicate == b.predicate;
+      case Kind::Function:
+        return a.function == b.function;
+      case Kind::Formula:
+        return a.formula == b.formula;
     }
     return false;
   }

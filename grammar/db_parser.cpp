@@ -1,0 +1,129 @@
+// `.db` evidence files and query lists/files.
+//
+// A `.db` line is one of
+//   p(A, B)   !p(A, B)   ?p(A, B)   0.7 p(A)      evidence (true, false, unknown, soft), an
+//                                                 optional trailing '.' is accepted;
+//   type = {A, B}                                 a domain declaration (ProbCog);
+//   C = f(A)                                      a function mapping (LoMRF/Alchemy);
+//   ---                                           separates databases (three or more dashes).
+// Every argument in a .db line is a constant, whatever its case (`shape(c, round)` in pracmln
+// databases names the constants c and round).
+
+#include <set>
+
+#include "grammar/parse.hpp"
+#include "grammar/scan.hpp"
+#include "grammar/x3/grammar.hpp"
+
+namespace ksmc::grammar {
+
+namespace {
+
+using detail::ParseContext;
+using detail::StatementRange;
+using detail::SyntaxError;
+
+bool is_separator(const std::string& text, StatementRange r) {
+  if (r.end - r.begin < 3) return false;
+  for (std::size_t i = r.begin; i < r.end; ++i) {
+    if (text[i] != '-') return false;
+  }
+  return true;
+}
+
+/// Comment blanking with its errors reported; returns the blanked text.
+std::string blank(SourceManager& sources, Diagnostics& diags, std::uint32_t file) {
+  std::vector<detail::ScanError> errors;
+  std::string text = detail::blank_comments(sources.text(file), errors);
+  for (const auto& e : errors) diags.error(sources.locate(file, e.offset), e.message);
+  return text;
+}
+
+}  // namespace
+
+std::optional<ast::DbFile> parse_db_text(const std::string& name, std::string text,
+                                         SourceManager& sources, Diagnostics& diags) {
+  std::uint32_t file = sources.add(name, std::move(text));
+  const std::string blanked = blank(sources, diags, file);
+  ParseContext pc{blanked.data(),   file,    &sources,
+                  Dialect::Alchemy, nullptr, detail::line_starts(blanked)};
+
+  ast::DbFile out;
+  out.databases.emplace_back();
+  out.databases.back().loc = sources.locate(file, 0);
+  for (StatementRange r : detail::split_db_statements(blanked)) {
+    if (is_separator(blanked, r)) {
+      out.databases.emplace_back();
+      out.databases.back().loc = sources.locate(file, r.begin);
+      continue;
+    }
+    if (auto e = detail::check_db_statement(blanked, r)) {
+      diags.error(sources.locate(file, e->offset), e->message);
+      continue;
+    }
+    const char* first = blanked.data() + r.begin;
+    const char* last = blanked.data() + r.end;
+    try {
+      detail::DbLine line;
+      if (!detail::parse_db_line(pc, first, last, line)) {
+        throw SyntaxError(first,
+                          "expected an evidence atom ('p(A, B)', '!p(A)', '?p(A)', "
+                          "'0.7 p(A)'), a domain 'type = {A, B}', a function mapping "
+                          "'C = f(A)' or '---', found '" +
+                              detail::token_at(blanked, r.begin, r.end) + "'");
+      }
+      ast::Database& db = out.databases.back();
+      if (line.kind == detail::DbLine::Kind::Domain) {
+        db.domains.push_back(std::move(line.domain));
+        continue;
+      }
+      if (line.atom.soft && !(line.atom.probability >= 0.0 && line.atom.probability <= 1.0)) {
+        throw SyntaxError(first, "soft evidence probability must be between 0 and 1");
+      }
+      db.atoms.push_back(std::move(line.atom));
+    } catch (const SyntaxError& e) {
+      diags.error(pc.loc(e.where), e.what());
+    }
+  }
+  return out;
+}
+
+std::optional<ast::DbFile> parse_db_file(const std::string& path, SourceManager& sources,
+                                         Diagnostics& diags) {
+  auto content = detail::read_whole_file(path);
+  if (!content) return std::nullopt;
+  return parse_db_text(path, std::move(*content), sources, diags);
+}
+
+std::optional<std::vector<ast::QueryItem>> parse_query_text(const std::string& name,
+                                                            std::string text,
+                                                            SourceManager& sources,
+                                                            Diagnostics& diags) {
+  std::uint32_t file = sources.add(name, std::move(text));
+  const std::string blanked = blank(sources, diags, file);
+  ParseContext pc{blanked.data(),   file,    &sources,
+                  Dialect::Alchemy, nullptr, detail::line_starts(blanked)};
+  std::vector<ast::QueryItem> out;
+  for (StatementRange r : detail::split_db_statements(blanked)) {
+    if (auto e = detail::check_db_statement(blanked, r)) {
+      diags.error(sources.locate(file, e->offset), e->message);
+      continue;
+    }
+    const char* first = blanked.data() + r.begin;
+    const char* last = blanked.data() + r.end;
+    try {
+      std::vector<ast::QueryItem> items;
+      if (!detail::parse_query_items(pc, first, last, items)) {
+        throw SyntaxError(first,
+                          "expected a predicate name or an atom like 'friends(Anna, x)', "
+                          "separated by ','");
+      }
+      for (auto& q : items) out.push_back(std::move(q));
+    } catch (const SyntaxError& e) {
+      diags.error(pc.loc(e.where), e.what());
+    }
+  }
+  return out;
+}
+
+}  // namespace ksmc::grammar

@@ -1,0 +1,212 @@
+// `.mln` files: statements, directives (#include), declarations and formulas.
+//
+// Which statement is which (tried in this order on each statement):
+//  1. `#...` lines are directives: `#include "file"`; pracmln `#unique`, `#fixweight`, `#fuzzy`
+//     and Alchemy's `#include "x.cpp"` are rejected as not supported yet.
+//  2. `name = {...}` is a domain declaration.
+//  3. `type name(type, ...)` is an Alchemy function declaration.
+//  4. A *declaration-shaped* line is a predicate declaration when its predicate has not been
+//     declared before (in this file or an include read before it). Declaration-shaped means:
+//     an optional `*` (Tuffy closed world), a name, and a parenthesized list whose every
+//     argument is a bare identifier with an optional `!` or `?` marker; no weight, no
+//     connective, no trailing `.`. Identifiers of either case count, because RockIt and Tuffy
+//     write type names like `Person`. So `Smokes(person)` declares Smokes, and a later
+//     `Smokes(x)` is a formula without a weight.
+//  5. Anything else is a formula `[@][weight] formula [.]`.
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "grammar/parse.hpp"
+#include "grammar/scan.hpp"
+#include "grammar/x3/grammar.hpp"
+
+namespace ksmc::grammar {
+
+namespace {
+
+namespace fs = std::filesystem;
+using detail::ParseContext;
+using detail::StatementRange;
+using detail::SyntaxError;
+
+struct MlnState {
+  SourceManager& sources;
+  Diagnostics& diags;
+  const ParseOptions& options;
+  std::set<std::string> declared;          // predicate names declared so far
+  std::vector<std::string> include_stack;  // canonical paths of the files being read
+  ast::MlnFile out;
+};
+
+std::string canonical_name(const fs::path& p) {
+  std::error_code ec;
+  fs::path c = fs::weakly_canonical(p, ec);
+  return ec ? p.lexically_normal().string() : c.string();
+}
+
+bool is_quantifier_word(const std::string& s) {
+  static const std::set<std::string> words = {"EXIST",  "Exist",  "exist",  "EXISTS", "Exists",
+                                              "exists", "FORALL", "Forall", "forall"};
+  return words.count(s) != 0;
+}
+
+void parse_source(MlnState& st, std::uint32_t file, const fs::path& dir, int depth);
+
+/// `#include "file"` and the pracmln/Alchemy directives we recognise but do not support.
+void handle_directive(MlnState& st, std::uint32_t file, const std::string& text, StatementRange r,
+                      const fs::path& dir, int depth) {
+  SourceLoc loc = st.sources.locate(file, r.begin);
+  std::size_t k = r.begin + 1;
+  while (k < r.end && (std::isalnum(static_cast<unsigned char>(text[k])) || text[k] == '_')) ++k;
+  std::string word = text.substr(r.begin + 1, k - r.begin - 1);
+  if (word == "unique") {
+    st.diags.error(loc, "pracmln '#unique{...}' constraints are not supported yet");
+    return;
+  }
+  if (word == "fixweight" || word == "fuzzy") {
+    st.diags.error(loc, "pracmln '#" + word + "' is not supported yet");
+    return;
+  }
+  if (word != "include") {
+    st.diags.error(loc, "unknown directive '#" + word + "'; expected '#include \"file\"'");
+    return;
+  }
+  std::size_t q = detail::skip_space(text, k, r.end);
+  std::size_t close = q < r.end && text[q] == '"' ? text.find('"', q + 1) : std::string::npos;
+  if (close == std::string::npos || close >= r.end) {
+    st.diags.error(st.sources.locate(file, q), "expected a quoted file name after '#include'");
+    return;
+  }
+  if (detail::skip_space(text, close + 1, r.end) != r.end) {
+    st.diags.error(st.sources.locate(file, detail::skip_space(text, close + 1, r.end)),
+                   "unexpected text after '#include \"...\"'");
+    return;
+  }
+  std::string name = text.substr(q + 1, close - q - 1);
+  if (name.size() >= 4 && name.substr(name.size() - 4) == ".cpp") {
+    st.diags.error(loc, "linked-in C++ functions and predicates ('#include \"" + name +
+                            "\"', Alchemy) are not supported yet");
+    return;
+  }
+  fs::path path = (dir / name).lexically_normal();
+  std::string canon = canonical_name(path);
+  for (const std::string& open : st.include_stack) {
+    if (open == canon) {
+      st.diags.error(loc, "include cycle: '" + path.string() + "' is already being read");
+      return;
+    }
+  }
+  if (depth + 1 > st.options.max_include_depth) {
+    st.diags.error(loc, "includes nested deeper than " +
+                            std::to_string(st.options.max_include_depth) + " levels");
+    return;
+  }
+  auto content = detail::read_whole_file(path.string());
+  if (!content) {
+    st.diags.error(loc,
+                   "cannot open included file '" + name + "' (looked for '" + path.string() + "')");
+    return;
+  }
+  std::uint32_t id = st.sources.add(path.string(), std::move(*content));
+  st.include_stack.push_back(canon);
+  parse_source(st, id, path.parent_path(), depth + 1);
+  st.include_stack.pop_back();
+}
+
+/// Parses one statement that is not a directive.
+void parse_statement(MlnState& st, const ParseContext& pc, const std::string& text,
+                     StatementRange r) {
+  const char* first = text.data() + r.begin;
+  const char* last = text.data() + r.end;
+  ast::Statement s;
+  if (detail::parse_domain(pc, first, last, s.domain)) {
+    s.kind = ast::Statement::Kind::Domain;
+    st.out.statements.push_back(std::move(s));
+    return;
+  }
+  if (detail::parse_function_decl(pc, first, last, s.function) &&
+      !is_quantifier_word(s.function.return_type)) {
+    s.kind = ast::Statement::Kind::Function;
+    st.out.statements.push_back(std::move(s));
+    return;
+  }
+  if (detail::parse_predicate_decl(pc, first, last, s.predicate) &&
+      st.declared.count(s.predicate.name) == 0) {
+    st.declared.insert(s.predicate.name);
+    s.kind = ast::Statement::Kind::Predicate;
+    st.out.statements.push_back(std::move(s));
+    return;
+  }
+  s.predicate = {};
+  if (detail::parse_formula_decl(pc, first, last, s.formula)) {
+    s.kind = ast::Statement::Kind::Formula;
+    st.out.statements.push_back(std::move(s));
+    return;
+  }
+  const char* after_weight = nullptr;
+  if (detail::parse_weight_prefix(pc, first, last, after_weight) && after_weight > first) {
+    std::string w = std::string(first, after_weight);
+    while (!w.empty() && std::isspace(static_cast<unsigned char>(w.back()))) w.pop_back();
+    std::string next =
+        detail::token_at(text, static_cast<std::size_t>(after_weight - text.data()), r.end);
+    throw SyntaxError(after_weight, "expected a formula after the weight '" + w + "'" +
+                                        (next.empty() ? "" : ", found '" + next + "'"));
+  }
+  throw SyntaxError(first, "expected a declaration or a formula, found '" +
+                               detail::token_at(text, r.begin, r.end) + "'");
+}
+
+void parse_source(MlnState& st, std::uint32_t file, const fs::path& dir, int depth) {
+  std::vector<detail::ScanError> scan_errors;
+  const std::string text = detail::blank_comments(st.sources.text(file), scan_errors);
+  for (const auto& e : scan_errors) st.diags.error(st.sources.locate(file, e.offset), e.message);
+
+  std::vector<detail::PendingWarning> warnings;
+  ParseContext pc{text.data(),        file,      &st.sources,
+                  st.options.dialect, &warnings, detail::line_starts(text)};
+  for (StatementRange r : detail::split_mln_statements(text)) {
+    if (text[r.begin] == '#') {
+      handle_directive(st, file, text, r, dir, depth);
+      continue;
+    }
+    if (auto e = detail::check_mln_statement(text, r)) {
+      st.diags.error(st.sources.locate(file, e->offset), e->message);
+      continue;
+    }
+    warnings.clear();
+    try {
+      parse_statement(st, pc, text, r);
+    } catch (const SyntaxError& e) {
+      st.diags.error(pc.loc(e.where), e.what());
+      continue;
+    }
+    std::set<SourceLoc> seen;
+    for (const auto& w : warnings) {
+      if (seen.insert(w.loc).second) st.diags.warning(w.name, w.loc, w.message);
+    }
+  }
+}
+
+}  // namespace
+
+std::optional<ast::MlnFile> parse_mln_text(const std::string& name, std::string text,
+                                           SourceManager& sources, Diagnostics& diags,
+                                           const ParseOptions& options) {
+  MlnState st{sources, diags, options, {}, {}, {}};
+  std::uint32_t id = sources.add(name, std::move(text));
+  st.include_stack.push_back(canonical_name(fs::path(name)));
+  parse_source(st, id, fs::path(name).parent_path(), 0);
+  return std::move(st.out);
+}
+
+std::optional<ast::MlnFile> parse_mln_file(const std::string& path, SourceManager& sources,
+                                           Diagnostics& diags, const ParseOptions& options) {
+  auto content = detail::read_whole_file(path);
+  if (!content) return std::nullopt;
+  return parse_mln_text(path, std::move(*content), sources, diags, options);
+}
+
+}  // namespace ksmc::grammar
