@@ -1,0 +1,115 @@
+// Evidence generation on a 30-object table-top scene (target: under 1 ms), the per-pair cost of
+// the separating-axis test against FCL, and the evidence database the DDMCMC prior reads.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <random>
+
+#include "scene/evidence.hpp"
+#include "scene/fcl_box.hpp"
+#include "scene/rules.hpp"
+
+namespace ksmc::scene {
+namespace {
+
+// 30 objects: 20 standing on the table on a jittered 5 x 4 grid (neighbours touch or nearly
+// touch), 6 stacked on some of them, 4 leaning or tilted. Deterministic.
+Scene thirty_object_scene() {
+  std::mt19937_64 rng(30);
+  std::uniform_real_distribution<double> jitter(-0.004, 0.004), yaw(-0.3, 0.3), h(0.03, 0.05);
+  Scene s;
+  auto add = [&s](Eigen::Vector3d half, Eigen::Vector3d centre, Eigen::Matrix3d R) {
+    SceneObject o;
+    o.id = o.constant = std::to_string(s.objects.size());
+    o.half_extents = half;
+    o.pose_table.linear() = R;
+    o.pose_table.translation() = centre;
+    s.objects.push_back(o);
+  };
+  std::vector<Eigen::Vector3d> tops;
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      const Eigen::Vector3d half(0.04, 0.04, h(rng));
+      const Eigen::Vector3d c(-0.4 + 0.2 * i + jitter(rng), -0.3 + 0.2 * j + jitter(rng), half.z());
+      add(half, c, Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix());
+      tops.emplace_back(c.x(), c.y(), 2 * half.z());
+    }
+  }
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::Vector3d half(0.03, 0.03, 0.02);
+    add(half, tops[static_cast<std::size_t>(3 * k)] + Eigen::Vector3d(0, 0, half.z()),
+        Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix());
+  }
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d half(0.08, 0.02, 0.01);
+    add(half, Eigen::Vector3d(-0.3 + 0.2 * k, 0.35, 0.06),
+        Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitY()).toRotationMatrix());
+  }
+  return s;
+}
+
+void BM_ComputeEvidence30(benchmark::State& state) {
+  const Scene s = thirty_object_scene();
+  const EvidenceOptions options;
+  std::size_t contacts = 0;
+  for (auto _ : state) {
+    SceneEvidence ev = compute_evidence(s, options);
+    contacts = std::count(ev.contact.begin(), ev.contact.end(), std::uint8_t{1});
+    benchmark::DoNotOptimize(ev);
+  }
+  state.counters["contact_atoms"] = static_cast<double>(contacts);
+}
+BENCHMARK(BM_ComputeEvidence30)->Unit(benchmark::kMicrosecond);
+
+void BM_ComputeEvidence30Explain(benchmark::State& state) {
+  const Scene s = thirty_object_scene();
+  for (auto _ : state) benchmark::DoNotOptimize(compute_evidence(s, {}, true));
+}
+BENCHMARK(BM_ComputeEvidence30Explain)->Unit(benchmark::kMicrosecond);
+
+// A pair of touching, rotated boxes: the expensive case for both.
+std::pair<Box, Box> close_pair() {
+  Box a, b;
+  a.half_extents = {0.04, 0.04, 0.05};
+  b.half_extents = {0.03, 0.05, 0.02};
+  b.axes = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  b.centre = {0.0, 0.0, 0.05 + 0.045};
+  return {a, b};
+}
+
+void BM_SatPair(benchmark::State& state) {
+  const auto [a, b] = close_pair();
+  for (auto _ : state) benchmark::DoNotOptimize(sat_box_box(a, b));
+}
+BENCHMARK(BM_SatPair);
+
+void BM_FclCollidePair(benchmark::State& state) {
+  const auto [a, b] = close_pair();
+  for (auto _ : state) benchmark::DoNotOptimize(fcl_box_collide(a, b));
+}
+BENCHMARK(BM_FclCollidePair);
+
+void BM_FclDistancePair(benchmark::State& state) {
+  auto [a, b] = close_pair();
+  b.centre.z() += 0.02;
+  for (auto _ : state) benchmark::DoNotOptimize(fcl_box_distance(a, b));
+}
+BENCHMARK(BM_FclDistancePair);
+
+void BM_EvidenceDatabase30(benchmark::State& state) {
+  const Scene s = thirty_object_scene();
+  grammar::SourceManager sources;
+  grammar::Diagnostics diags;
+  auto sm =
+      load_scene_rules(std::string(KSMC_SOURCE_DIR) + "/rules/tabletop.mln", s, sources, diags);
+  if (!sm) {
+    state.SkipWithError("rules/tabletop.mln did not load");
+    return;
+  }
+  const SceneEvidence ev = compute_evidence(s, {});
+  for (auto _ : state) benchmark::DoNotOptimize(evidence_database(*sm, ev));
+}
+BENCHMARK(BM_EvidenceDatabase30)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace ksmc::scene
