@@ -38,6 +38,7 @@ std::optional<BuiltModel> build_model(const ast::MlnFile& mln,
   }
 
   std::vector<detail::PendingFormula> pending;
+  pending.reserve(mln.statements.size());
   std::uint32_t source_index = 0;
   for (const ast::Statement& s : mln.statements) {
     if (s.kind != ast::Statement::Kind::Formula) continue;
@@ -61,8 +62,9 @@ std::optional<BuiltModel> build_model(const ast::MlnFile& mln,
   }
 
   if (diags.error_count() > errors_before) return std::nullopt;
-  for (const detail::PendingFormula& f : pending) {
-    detail::expand_formula(ctx, f, ctx.model.formulas);
+  ctx.model.formulas.reserve(pending.size());
+  for (detail::PendingFormula& f : pending) {
+    detail::expand_formula(ctx, std::move(f), ctx.model.formulas);
   }
   out.model = std::move(ctx.model);
   return out;

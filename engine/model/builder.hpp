@@ -27,7 +27,8 @@ struct BuiltModel {
 /// Checks and builds. Returns nullopt when any error was reported (all errors are in `diags`).
 std::optional<BuiltModel> build_model(const grammar::ast::MlnFile& mln,
                                       const std::vector<grammar::ast::DbFile>& evidence,
-                                      grammar::Diagnostics& diags, const BuildOptions& options = {});
+                                      grammar::Diagnostics& diags,
+                                      const BuildOptions& options = {});
 
 /// A resolved query item: a predicate with each argument either fixed or free (nullopt).
 struct QueryPattern {

@@ -78,7 +78,7 @@ std::optional<double> evaluate_weight(const ast::Expr& e, grammar::Diagnostics& 
 std::optional<PendingFormula> build_formula(BuildContext& ctx, const ast::FormulaDecl& decl,
                                             std::uint32_t source_index);
 /// `*` then `+` expansion into the final formulas, appended to `out`.
-void expand_formula(const BuildContext& ctx, const PendingFormula& pending,
+void expand_formula(const BuildContext& ctx, PendingFormula&& pending,
                     std::vector<WeightedFormula>& out);
 
 /// One evidence database; nullopt when it had errors.

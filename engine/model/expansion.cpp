@@ -50,8 +50,12 @@ void append_expansion(std::string& s, const std::string& part) {
 
 }  // namespace
 
-void expand_formula(const BuildContext& ctx, const PendingFormula& pending,
+void expand_formula(const BuildContext& ctx, PendingFormula&& pending,
                     std::vector<WeightedFormula>& out) {
+  if (pending.star_paths.empty() && pending.plus_vars.empty()) {
+    out.push_back(std::move(pending.wf));
+    return;
+  }
   // `*`: 2^k copies; sign '+' keeps the atom as written, '-' negates it.
   std::vector<WeightedFormula> signed_copies;
   const std::size_t k = pending.star_paths.size();

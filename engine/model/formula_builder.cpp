@@ -62,6 +62,7 @@ class Converter {
           out.terms.push_back(sides[i].term);
         }
         equalities_.push_back(PendingEquality{sides[0], sides[1], f.loc});
+        ++literals_;
         if (f.kind == Kind::NotEqual) {
           Formula n;
           n.op = Op::Not;
@@ -100,7 +101,7 @@ class Converter {
           }
           std::uint32_t id = new_variable(v.name);
           info_[id].bound = true;
-          scopes_.back()[v.name] = id;
+          scopes_.back().emplace_back(v.name, id);
           out.bound.push_back(id);
         }
         path_.push_back(0);
@@ -166,7 +167,8 @@ class Converter {
         continue;
       }
       wf_.variables[i].type = *v.type;
-      if (!v.bound && !v.plus && v.uses == 1) {
+      // A unit formula (`w P(x)`, a prior) naturally mentions its variables once.
+      if (literals_ > 1 && !v.bound && !v.plus && v.uses == 1) {
         ctx_.diags().warning(
             "single-variable", v.first_use,
             fmt::format("variable '{}' occurs only once in this formula", wf_.variables[i].name));
@@ -211,13 +213,15 @@ class Converter {
            fmt::format("pracmln existential-unique variable '?{}' is not supported yet", t.name));
     }
     std::optional<std::uint32_t> id;
+    // Innermost binding first; formulas have few variables, so a linear scan is fastest.
     for (auto s = scopes_.rbegin(); s != scopes_.rend() && !id; ++s) {
-      auto it = s->find(t.name);
-      if (it != s->end()) id = it->second;
+      for (const auto& [name, var] : *s) {
+        if (name == t.name) id = var;
+      }
     }
     if (!id) {
       id = new_variable(t.name);
-      scopes_.front()[t.name] = *id;
+      scopes_.front().emplace_back(t.name, *id);
     }
     VarInfo& v = info_[*id];
     ++v.uses;
@@ -247,6 +251,7 @@ class Converter {
   }
 
   Formula convert_atom(const ast::Formula& f) {
+    ++literals_;
     Formula out;
     out.op = Op::Atom;
     out.loc = f.loc;
@@ -270,9 +275,10 @@ class Converter {
   WeightedFormula& wf_;
   PendingFormula& pending_;
   std::vector<VarInfo> info_;
-  std::vector<std::unordered_map<std::string, std::uint32_t>> scopes_;
+  std::vector<std::vector<std::pair<std::string, std::uint32_t>>> scopes_;
   std::vector<PendingEquality> equalities_;
   std::vector<std::uint32_t> path_;
+  int literals_ = 0;  ///< atoms and equalities
   bool failed_ = false;
 };
 

@@ -68,12 +68,24 @@ struct Term {
 /// Not unary, Exists/Forall have one child and bind `bound` variables. True/False are constants
 /// (e.g. from simplification or an empty disjunction).
 struct Formula {
-  enum class Op : std::uint8_t { Atom, Equal, Not, And, Or, Implies, Iff, Exists, Forall, True, False };
+  enum class Op : std::uint8_t {
+    Atom,
+    Equal,
+    Not,
+    And,
+    Or,
+    Implies,
+    Iff,
+    Exists,
+    Forall,
+    True,
+    False
+  };
   Op op = Op::True;
-  PredId pred{};                    ///< Atom
-  std::vector<Term> terms;          ///< Atom arguments; Equal: exactly 2
+  PredId pred{};            ///< Atom
+  std::vector<Term> terms;  ///< Atom arguments; Equal: exactly 2
   std::vector<Formula> children;
-  std::vector<std::uint32_t> bound; ///< Exists/Forall: variable indices
+  std::vector<std::uint32_t> bound;  ///< Exists/Forall: variable indices
   SourceLoc loc;
   friend bool operator==(const Formula& a, const Formula& b) {
     return a.op == b.op && a.pred == b.pred && a.terms == b.terms && a.children == b.children &&
@@ -93,12 +105,12 @@ struct WeightedFormula {
   std::vector<Variable> variables;  ///< all variables, free and bound
   double weight = 0.0;              ///< log-linear weight; ignored when hard
   bool hard = false;
-  bool fixed = false;     ///< weight not learned (Tuffy @w, or a fixed-weight option)
-  bool has_weight = true; ///< false when the source gave no weight (learnable, default 0)
-  SourceLoc loc;          ///< the formula statement
+  bool fixed = false;              ///< weight not learned (Tuffy @w, or a fixed-weight option)
+  bool has_weight = true;          ///< false when the source gave no weight (learnable, default 0)
+  SourceLoc loc;                   ///< the formula statement
   std::uint32_t source_index = 0;  ///< index of the source statement (same for `+`/`*` copies)
-  std::string expansion;  ///< e.g. "+p=Anna" or "*signs=+-", empty if not expanded
-  std::string text;       ///< the formula as written (normalized spacing), for messages
+  std::string expansion;           ///< e.g. "+p=Anna" or "*signs=+-", empty if not expanded
+  std::string text;                ///< the formula as written (normalized spacing), for messages
 };
 
 struct Model {

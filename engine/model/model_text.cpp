@@ -9,7 +9,9 @@ namespace ksmc::engine {
 
 std::string format_weight(double w) {
   if (w == 0.0) return "0";  // also -0
-  return fmt::format("{}", w);
+  // 15 significant digits: text -> double -> text is then stable even when a reader's decimal
+  // conversion is off by an ulp (Spirit's double parser is), at a relative cost below 1e-15.
+  return fmt::format("{:.15g}", w);
 }
 
 std::string print_formula_line(const Model& model, const WeightedFormula& wf) {

@@ -9,7 +9,8 @@
 
 namespace ksmc::engine {
 
-/// Shortest text that reads back to the same double ("1.5", "-0.25", "2.1972245773362196").
+/// The weight with 15 significant digits, trailing zeros dropped ("1.5", "-0.25",
+/// "2.19722457733622"): within 1e-15 (relative) of w, and stable under re-reading.
 std::string format_weight(double w);
 
 /// One formula line: `WEIGHT FORMULA`, `FORMULA.` (hard) or `FORMULA` (no weight given).

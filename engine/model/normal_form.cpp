@@ -227,8 +227,8 @@ void print(const Model& model, const WeightedFormula& wf, const Formula& f, std:
     case Op::Not: {
       out += '!';
       const Formula& c = f.children.at(0);
-      // Atoms, equalities (already parenthesized) and negations need no extra parentheses.
-      if (c.op == Op::Atom || c.op == Op::Equal || c.op == Op::Not) {
+      // Only a quantifier needs parentheses here: connectives and equalities print their own.
+      if (c.op != Op::Exists && c.op != Op::Forall) {
         print(model, wf, c, out);
       } else {
         out += '(';
@@ -261,9 +261,12 @@ void print(const Model& model, const WeightedFormula& wf, const Formula& f, std:
         std::uint32_t v = f.bound[i];
         out += v < wf.variables.size() ? wf.variables[v].name : "v" + std::to_string(v);
       }
-      out += " (";
-      print(model, wf, f.children.at(0), out);
-      out += ')';
+      const Formula& body = f.children.at(0);
+      const bool own_parens = body.op == Op::And || body.op == Op::Or || body.op == Op::Implies ||
+                              body.op == Op::Iff || body.op == Op::Equal;
+      out += own_parens ? " " : " (";
+      print(model, wf, body, out);
+      if (!own_parens) out += ')';
       return;
     }
   }

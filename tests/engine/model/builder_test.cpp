@@ -162,7 +162,7 @@ TEST(Builder, UntypedSideOfEqualityTakesTheOtherType) {
   EXPECT_EQ(wf.variables[0].name, "y");
   EXPECT_EQ(index(wf.variables[0].type), 0u);
   EXPECT_EQ(r.built->model.types[0].domain.size(), 1u);
-  EXPECT_EQ(print_formula(r.built->model, wf), "EXIST y ((P(x) ^ (y = x) ^ !(y = A)))");
+  EXPECT_EQ(print_formula(r.built->model, wf), "EXIST y (P(x) ^ (y = x) ^ !(y = A))");
 }
 
 TEST(Builder, VariableOnlyInEqualitiesCannotBeTyped) {
@@ -253,6 +253,10 @@ TEST(Builder, SingleVariableAndUnusedPredicateWarnings) {
                          "4:1: warning: predicate 'Drinks' is declared but never used",
                          "7:10: warning: variable 'x' occurs only once in this formula",
                          "7:23: warning: variable 'y' occurs only once in this formula"}));
+  // A unit formula mentions its variable once without a warning.
+  MlnBuilder unit = smokers();
+  unit.soft(-1, atom("Smokes", {var("x", at(7, 10))}, at(7, 3)), at(7, 1));
+  EXPECT_TRUE(build(unit).diags.empty()) << ::testing::PrintToString(build(unit).diags);
   // Switched off by name, and all at once.
   EXPECT_TRUE(build(m, {}, {},
                     grammar::WarningOptions{false, {"single-variable", "unused-predicate"}, false})
