@@ -1,5 +1,6 @@
 // Evidence databases (DESIGN.md "Language" .db and "Semantics" world assumptions): atoms checked
 // against the declarations, constants into domains, contradictions reported.
+#include <cctype>
 #include <map>
 
 #include "engine/model/builder_internal.hpp"
@@ -106,7 +107,12 @@ std::optional<Database> build_database(BuildContext& ctx, const ast::Database& d
     std::vector<std::string> names;
     for (std::size_t i = 0; i < a.args.size(); ++i) {
       const ast::Term& t = a.args[i];
-      if (t.kind == ast::Term::Kind::Variable) {
+      // The .db grammar reads identifiers of any case as constants (pracmln's PRAC grammar has
+      // lower-case constants); in Alchemy and standard pracmln syntax a lower-case name is a
+      // variable, which evidence cannot contain.
+      const bool lower_case = !t.quoted && !t.name.empty() &&
+                              std::islower(static_cast<unsigned char>(t.name.front())) != 0;
+      if (t.kind == ast::Term::Kind::Variable || lower_case) {
         ctx.diags().error(t.loc, fmt::format("'{}' in evidence starts with a lower-case letter, "
                                              "so it is a variable; evidence needs constants "
                                              "(upper-case, a digit, or \"quoted\")",

@@ -168,7 +168,8 @@ class Converter {
       }
       wf_.variables[i].type = *v.type;
       // A unit formula (`w P(x)`, a prior) naturally mentions its variables once.
-      if (literals_ > 1 && !v.bound && !v.plus && v.uses == 1) {
+      // No warnings for a formula with errors (its uses may not all have been counted).
+      if (!failed_ && literals_ > 1 && !v.bound && !v.plus && v.uses == 1) {
         ctx_.diags().warning(
             "single-variable", v.first_use,
             fmt::format("variable '{}' occurs only once in this formula", wf_.variables[i].name));

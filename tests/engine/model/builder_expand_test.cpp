@@ -93,7 +93,7 @@ TEST(BuilderWeights, LogZeroIsHardNegationAndInfinityIsHard) {
   const auto& f = r.built->model.formulas;
   ASSERT_EQ(f.size(), 4u);
   EXPECT_TRUE(f[0].hard);
-  EXPECT_EQ(print_formula(r.built->model, f[0]), "!((P(x) => Q(x)))");
+  EXPECT_EQ(print_formula(r.built->model, f[0]), "!(P(x) => Q(x))");
   EXPECT_TRUE(f[1].hard);
   EXPECT_FALSE(f[2].hard);
   EXPECT_FALSE(f[2].has_weight);
@@ -167,6 +167,7 @@ TEST(BuilderEvidence, Errors) {
                         ev("R", {cst("A")}, '+', at(1, 1)),
                         ev("P", {cst("A"), cst("B")}, '+', at(2, 1)),
                         ev("P", {var("anna", at(3, 3))}, '+', at(3, 1)),
+                        ev("P", {cst("bob", at(3, 13))}, '+', at(3, 11)),
                         ev("Q", {cst("A")}, '+', at(4, 1)),
                         ev("Q", {cst("A")}, '-', at(5, 1)),
                         ev("Q", {cst("B")}, '+', at(6, 1), 1.5),
@@ -177,6 +178,9 @@ TEST(BuilderEvidence, Errors) {
                          "2:1: error: evidence: predicate 'P' takes 1 argument but is given 2",
                          "  2:1: note: 'P(t)' is declared here",
                          "3:3: error: 'anna' in evidence starts with a lower-case letter, so it "
+                         "is a variable; evidence needs constants (upper-case, a digit, or "
+                         "\"quoted\")",
+                         "3:13: error: 'bob' in evidence starts with a lower-case letter, so it "
                          "is a variable; evidence needs constants (upper-case, a digit, or "
                          "\"quoted\")",
                          "5:1: error: atom Q(A) is given as false and as true",

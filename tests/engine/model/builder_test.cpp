@@ -113,7 +113,6 @@ TEST(Builder, VariableAtTwoTypesIsAnErrorWithNote) {
   auto r = build(m);
   EXPECT_FALSE(r.built);
   EXPECT_EQ(r.diags, (std::vector<std::string>{
-                         "3:11: warning: variable 'p' occurs only once in this formula",
                          "3:26: error: variable 'c' is used here as type 'prof' but as type "
                          "'course' before",
                          "  3:14: note: 'c' is used as type 'course' here"}));

@@ -98,7 +98,7 @@ TEST(NormalForm, NnfPushesNegationThroughQuantifiersAndConnectives) {
   Fixture fx;
   Formula f =
       neg(quant(Op::Forall, {1}, node(Op::Implies, {a, atom(3, {Term::var(0), Term::var(1)})})));
-  EXPECT_EQ(print_formula(fx.model, fx.wf, to_nnf(f)), "EXIST y ((a(x) ^ !d(x,y)))");
+  EXPECT_EQ(print_formula(fx.model, fx.wf, to_nnf(f)), "EXIST y (a(x) ^ !d(x,y))");
   EXPECT_EQ(print_formula(fx.model, fx.wf, to_nnf(neg(neg(a)))), "a(x)");
   EXPECT_EQ(print_formula(fx.model, fx.wf, to_nnf(neg(node(Op::Or, {a, neg(b)})))),
             "(!a(x) ^ b(x))");
