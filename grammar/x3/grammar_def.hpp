@@ -218,7 +218,7 @@ auto const set_named = [](auto& ctx) {
   _val(ctx) = std::move(t);
 };
 auto const set_args = [](auto& ctx) { _val(ctx) = ArgList{std::move(_attr(ctx))}; };
-auto const args_def = ('(' >> term_list > rparen)[set_args];
+auto const args_def = (('(' >> term_list) > rparen)[set_args];
 auto const term_body_def =
     quoted[set_quoted] | number_text[set_number] | (ident >> -args)[set_named];
 
@@ -268,7 +268,7 @@ auto const set_atom = [](auto& ctx) {
   f.args = std::move(at_c<3>(a));
   _val(ctx) = std::move(f);
 };
-auto const atom_def = ((pos >> x3::matches['*'] >> ident >> '(' > term_list > rparen) >>
+auto const atom_def = (((pos >> x3::matches['*'] >> ident >> '(') > term_list > rparen) >>
                        !(eq_sym >> !x3::lit('>')))[set_atom];
 
 auto const set_equality = [](auto& ctx) {
@@ -290,7 +290,7 @@ auto const set_negation = [](auto& ctx) {
   f.children.push_back(std::move(at_c<1>(a)));
   _val(ctx) = std::move(f);
 };
-auto const negation_def = (pos >> '!' > unary)[set_negation];
+auto const negation_def = ((pos >> '!') > unary)[set_negation];
 
 auto const set_variable = [](auto& ctx) {
   auto& a = _attr(ctx);
@@ -314,14 +314,14 @@ auto const set_quantified = [](auto& ctx) {
   _val(ctx) = std::move(f);
 };
 auto const quantified_def =
-    (pos >> x3::lexeme[quantifier_sym >> !id_char] >> (variable % ',') > formula)[set_quantified];
+    ((pos >> x3::lexeme[quantifier_sym >> !id_char] >> (variable % ',')) > formula)[set_quantified];
 
 auto const set_paren = [](auto& ctx) {
   ast::Formula f = std::move(_attr(ctx));
   f.parenthesized = true;
   _val(ctx) = std::move(f);
 };
-auto const paren_def = ('(' >> formula > rparen)[set_paren];
+auto const paren_def = (('(' >> formula) > rparen)[set_paren];
 
 /// A name that is not followed by '(' where a formula is expected.
 auto const reject_bare = [](auto& ctx) {
@@ -339,7 +339,7 @@ auto const set_chain_step = [](auto& ctx) {
   auto& a = _attr(ctx);
   _val(ctx) = ChainStep{at_c<0>(a), at_c<1>(a), std::move(at_c<2>(a))};
 };
-auto const chain_step_def = (pos >> andor_op > unary)[set_chain_step];
+auto const chain_step_def = ((pos >> andor_op) > unary)[set_chain_step];
 auto const andor_op_def = x3::char_('^') | (kw("v") >> x3::attr('v'));
 auto const set_chain = [](auto& ctx) {
   auto& a = _attr(ctx);
@@ -477,7 +477,7 @@ auto const set_formula_decl = [](auto& ctx) {
 };
 auto const end_formula_def = x3::eoi;
 auto const formula_decl_def =
-    (-weight_part >> formula >> x3::matches['.'] > end_formula)[set_formula_decl];
+    ((-weight_part >> formula >> x3::matches['.']) > end_formula)[set_formula_decl];
 
 // ---------------------------------------------------------------------------------------------
 // Declarations
@@ -505,7 +505,7 @@ auto const set_domain = [](auto& ctx) {
   d.loc = pctx(ctx).loc(at_c<0>(a));
   _val(ctx) = std::move(d);
 };
-auto const domain_def = (pos >> ident >> '=' >> '{' > domain_body > rbrace)[set_domain];
+auto const domain_def = ((pos >> ident >> '=' >> '{') > domain_body > rbrace)[set_domain];
 
 auto const set_function_decl = [](auto& ctx) {
   auto& a = _attr(ctx);
@@ -564,8 +564,8 @@ auto const set_evidence = [](auto& ctx) {
 };
 auto const end_line_def = x3::eoi;
 auto const close_atom_def = rparen >> -x3::lit('.');
-auto const evidence_def = (pos >> -weight_number >> -x3::char_("!?") >> ident >> '(' > const_list >
-                           close_atom > end_line)[set_evidence];
+auto const evidence_def = ((pos >> -weight_number >> -x3::char_("!?") >> ident >> '(') >
+                           const_list > close_atom > end_line)[set_evidence];
 
 auto const set_mapping = [](auto& ctx) {
   auto& a = _attr(ctx);
@@ -578,7 +578,7 @@ auto const set_mapping = [](auto& ctx) {
   _val(ctx) = std::move(e);
 };
 auto const mapping_def =
-    (pos >> const_term >> '=' >> ident >> '(' > const_list > close_atom > end_line)[set_mapping];
+    ((pos >> const_term >> '=' >> ident >> '(') > const_list > close_atom > end_line)[set_mapping];
 
 auto const set_query_item = [](auto& ctx) {
   auto& a = _attr(ctx);

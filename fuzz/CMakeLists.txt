@@ -1,0 +1,16 @@
+# libFuzzer targets for the grammars. Added by the top level only with KSMC_BUILD_FUZZ=ON and
+# clang (scripts/fuzz.sh configures build-fuzz that way). The grammar library is instrumented
+# too (fuzzer-no-link), so coverage guides the fuzzer through the parser.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "KSMC_BUILD_FUZZ needs clang (CXX=clang++), found ${CMAKE_CXX_COMPILER_ID}")
+endif()
+set(KSMC_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_compile_options(ksmc_grammar PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                       -fno-omit-frame-pointer)
+foreach(target mln_parser_fuzz db_parser_fuzz)
+  add_executable(${target} ${target}.cpp)
+  ksmc_target_defaults(${target})
+  target_link_libraries(${target} PRIVATE ksmc::grammar)
+  target_compile_options(${target} PRIVATE ${KSMC_FUZZ_FLAGS})
+  target_link_options(${target} PRIVATE ${KSMC_FUZZ_FLAGS})
+endforeach()

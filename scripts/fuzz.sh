@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (fuzz/) with clang in build-fuzz, seeds a corpus from the public
+# MLN corpus and examples/, and runs each target for N seconds.
+#   scripts/fuzz.sh [SECONDS]        (default 60)
+# Findings (crash-*, leak-*, timeout-*) land in build-fuzz/findings/.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+seconds=${1:-60}
+shared=${KSMC_SHARED_DIR:-$root/../shared}
+build=$root/build-fuzz
+
+CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DKSMC_BUILD_FUZZ=ON -DKSMC_BUILD_TESTS=OFF \
+  -DKSMC_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+ninja -C "$build" -j2 mln_parser_fuzz db_parser_fuzz
+
+seed() {  # seed DIR EXT: copy small files with that extension into DIR (named by content hash)
+  local dir=$1 ext=$2
+  mkdir -p "$dir"
+  find "$shared/corpus" "$root/examples" "$root/rules" -name "*.$ext" -size -32k 2>/dev/null |
+    while read -r f; do cp "$f" "$dir/$(md5sum "$f" | cut -c1-16).$ext"; done
+}
+seed "$build/fuzz-corpus/mln" mln
+seed "$build/fuzz-corpus/db" db
+mkdir -p "$build/findings"
+
+status=0
+for target in mln_parser_fuzz db_parser_fuzz; do
+  dir=mln
+  [[ $target == db_parser_fuzz ]] && dir=db
+  log=$build/findings/$target.log
+  echo "== $target for ${seconds}s (log: $log)"
+  if ! "$build/fuzz/$target" -max_total_time="$seconds" -max_len=8192 -timeout=10 \
+    -artifact_prefix="$build/findings/" -print_final_stats=1 "$build/fuzz-corpus/$dir" >"$log" 2>&1; then
+    status=1
+    grep -E "ERROR|SUMMARY|Test unit written" "$log" || tail -20 "$log"
+  fi
+  grep -E "^stat::(number_of_executed_units|peak_rss_mb)|DONE" "$log" || true
+done
+exit $status
