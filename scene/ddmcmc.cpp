@@ -49,6 +49,7 @@ std::string DdmcmcOptions::validate() const {
   if (candidates < 1) return "candidates: must be at least 1";
   if (!(noise_scale > 0) || !std::isfinite(noise_scale))
     return "noise_scale: must be a positive number";
+  if (!(pnp_rate >= 0 && pnp_rate <= 1)) return "pnp_rate: must be in [0, 1]";
   return {};
 }
 
@@ -117,6 +118,10 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
     log_w.clear();
     cand_object_ll.clear();
     std::size_t pnp_index = std::numeric_limits<std::size_t>::max();
+    // Drawn every iteration so the random stream does not depend on the options' effect.
+    const double u_pnp = uniform(rng);
+    const bool first_sweep = options.moves == MoveMode::PerObject ? t < n_obj : t == 0;
+    const bool offer_pnp = first_sweep || u_pnp < options.pnp_rate;
     if (options.moves == MoveMode::PerObject) {
       const std::size_t i = t % n_obj;
       step.object = static_cast<int>(i);
@@ -131,7 +136,7 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
         log_w.push_back(rest + ll);
         cand_poses.push_back(std::move(c));
       }
-      if (pnp[i]) {
+      if (pnp[i] && offer_pnp) {
         std::vector<Pose> c = current.poses;
         c[i] = *pnp[i];
         const double ll = likelihood.object_log_likelihood(i, c[i]);
@@ -154,7 +159,7 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
       bool any_pnp = false;
       std::vector<Pose> c = current.poses;
       for (std::size_t i = 0; i < n_obj; ++i)
-        if (pnp[i]) c[i] = *pnp[i], any_pnp = true;
+        if (pnp[i] && offer_pnp) c[i] = *pnp[i], any_pnp = true;
       if (any_pnp) {
         pnp_index = log_w.size();
         log_w.push_back(likelihood.log_likelihood(c));

@@ -39,9 +39,14 @@ struct DdmcmcOptions {
   /// Seed of the chain; the same seed gives the same chain.
   std::uint64_t seed = 1;
   MoveMode moves = MoveMode::PerObject;
-  /// Add the PnP fit of the moved object's keypoints (OpenCV solvePnP, iterative, from the
-  /// measured pose; objects with at least 4 keypoints) to the candidates. Default on.
+  /// Offer the PnP fit of the moved object's keypoints (OpenCV solvePnP, iterative, from the
+  /// measured pose; objects with at least 4 keypoints) as one more candidate: always in the first
+  /// sweep (every object once; the first iteration for joint moves), later with probability
+  /// pnp_rate per iteration. It is the likelihood maximum, so it wins whenever it is offered;
+  /// offering it always would pin the chain to it and stop the prior from acting. Default on.
   bool pnp_candidate = true;
+  /// Probability of offering the PnP candidate after the first sweep. Default 0.1.
+  double pnp_rate = 0.1;
   /// Returns the name of the first invalid field with a reason, or empty.
   [[nodiscard]] std::string validate() const;
 };

@@ -1,0 +1,200 @@
+// The whole analysis on the example scenes with rules/tabletop.mln (paper Fig. 1 and variants).
+#include "scene/analyze.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "scene/io.hpp"
+#include "synthetic_scene.hpp"
+
+namespace ksmc::scene {
+namespace {
+
+const std::string kRoot = KSMC_SOURCE_DIR;
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A rules file in a fresh temporary folder.
+std::string write_rules(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "ksmc_analyze_test";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+struct Loaded {
+  Scene scene;
+  SceneModel model;
+};
+
+Loaded load(Scene scene, const std::string& rules) {
+  grammar::SourceManager sources;
+  grammar::Diagnostics diags;
+  auto sm = load_scene_rules(rules, scene, sources, diags);
+  EXPECT_TRUE(sm.has_value()) << diags.render(sources);
+  if (!sm) throw std::runtime_error("rules did not load");
+  return {std::move(scene), std::move(*sm)};
+}
+
+Loaded fig1(const std::string& rules = kRoot + "/rules/tabletop.mln") {
+  return load(load_scene(kRoot + "/examples/scenes/fig1.scene.json"), rules);
+}
+
+std::size_t body_of(const Scene& s, const std::string& id) {
+  for (std::size_t i = 0; i < s.objects.size(); ++i)
+    if (s.objects[i].id == id) return i + 1;
+  throw std::runtime_error("no object " + id);
+}
+
+/// Object 6 a false estimate, object 5 hiding something, nothing else decided false or hidden.
+void expect_fig1_decisions(const Scene& s, const SceneAnalysis& a) {
+  for (std::size_t b = 1; b < a.graph.nodes.size(); ++b) {
+    const auto& n = a.graph.nodes[b];
+    const bool is6 = b == body_of(s, "6"), is5 = b == body_of(s, "5");
+    EXPECT_EQ(n.false_estimate == Decision::Yes, is6) << n.id << " false=" << n.p_false;
+    EXPECT_EQ(n.hidden_below == Decision::Yes, is5) << n.id << " hidden=" << n.p_hidden;
+  }
+}
+
+TEST(Analyze, Fig1Decisions) {
+  const auto f = fig1();
+  const SceneAnalysis a = analyze_scene(f.scene, f.model, {});
+  expect_fig1_decisions(f.scene, a);
+  EXPECT_EQ(a.marginals.method, "exact");
+  // Support arrows from the table to 1, 2, 3 as in the paper's Fig. 1.
+  int supports = 0;
+  for (const auto& e : a.graph.edges)
+    if (e.kind == SceneGraphEdge::Kind::Support) {
+      EXPECT_EQ(e.from, 0u);
+      ++supports;
+    }
+  EXPECT_EQ(supports, 3);
+}
+
+TEST(Analyze, Fig1WithPoseAndKeypointNoise) {
+  auto f = fig1();
+  const SceneEvidence clean = compute_evidence(f.scene, EvidenceOptions{});
+  // 2 deg and 4 mm of pose noise on every object, 1 px of extra keypoint noise.
+  testing::perturb_poses(f.scene, 2.0 * std::numbers::pi / 180.0, 0.004, 21);
+  std::mt19937_64 rng(22);
+  std::normal_distribution<double> n01(0, 1);
+  for (auto& o : f.scene.objects)
+    for (auto& p : o.keypoints.image) p += Eigen::Vector2d(n01(rng), n01(rng));
+  const SceneEvidence noisy = compute_evidence(f.scene, EvidenceOptions{});
+  EXPECT_NE(evidence_key(noisy), evidence_key(clean)) << "the noise should break some evidence";
+  const SceneAnalysis a = analyze_scene(f.scene, f.model, {});
+  EXPECT_EQ(evidence_key(a.chain.best.evidence), evidence_key(clean));
+  EXPECT_GT(a.chain.best.log_posterior(), a.chain.initial.log_posterior());
+  expect_fig1_decisions(f.scene, a);
+}
+
+TEST(Analyze, SceneWithoutKeypointsStillRuns) {
+  auto f = fig1();
+  for (auto& o : f.scene.objects) o.keypoints = {};
+  const SceneAnalysis a = analyze_scene(f.scene, f.model, {});
+  EXPECT_EQ(a.chain.steps.size(), AnalyzeOptions{}.ddmcmc.iterations);
+  expect_fig1_decisions(f.scene, a);
+}
+
+TEST(Analyze, ReproducibleForASeed) {
+  const auto f = fig1();
+  AnalyzeOptions o;
+  o.ddmcmc.iterations = 40;
+  o.ddmcmc.seed = 5;
+  const auto a = analyze_scene(f.scene, f.model, o), b = analyze_scene(f.scene, f.model, o);
+  ASSERT_EQ(a.chain.steps.size(), b.chain.steps.size());
+  for (std::size_t t = 0; t < a.chain.steps.size(); ++t)
+    EXPECT_EQ(a.chain.steps[t].log_posterior(), b.chain.steps[t].log_posterior());
+  for (std::size_t b2 = 0; b2 < a.graph.nodes.size(); ++b2)
+    EXPECT_EQ(a.graph.nodes[b2].p_false, b.graph.nodes[b2].p_false);
+}
+
+TEST(Analyze, RuleWeightIsData) {
+  const std::string base = read_text(kRoot + "/rules/tabletop.mln");
+  const std::string r14 = "log(0.90/0.10)  intersect(o1, o2) => false(o1) v false(o2)";
+  ASSERT_NE(base.find(r14), std::string::npos);
+  std::string weaker = base;
+  weaker.replace(weaker.find(r14), r14.size(), "0.2  intersect(o1, o2) => false(o1) v false(o2)");
+  const auto f = fig1();
+  const auto w = fig1(write_rules("weaker_r14.mln", weaker));
+  const std::size_t six = body_of(f.scene, "6");
+  const double p_default = analyze_scene(f.scene, f.model, {}).marginals.get(six, "false");
+  const double p_weaker = analyze_scene(w.scene, w.model, {}).marginals.get(six, "false");
+  EXPECT_LT(p_weaker, p_default - 0.1);
+}
+
+TEST(Analyze, AddedRuleTakesEffect) {
+  const std::string base = read_text(kRoot + "/rules/tabletop.mln");
+  const auto f = fig1();
+  const auto g = fig1(write_rules("hover_false.mln", base + "\n3  hover(o1) => false(o1)\n"));
+  const std::size_t five = body_of(f.scene, "5");
+  const double before = analyze_scene(f.scene, f.model, {}).marginals.get(five, "false");
+  const double after = analyze_scene(g.scene, g.model, {}).marginals.get(five, "false");
+  EXPECT_GT(after, before + 0.2);
+}
+
+TEST(Analyze, PriorByHandAndCache) {
+  // One soft rule over two stable bodies (table and a mug): log sum over false(T), false(mug)
+  // of exp(w * n) = 2 log(1 + e^w).
+  const std::string rules =
+      "stable(object)\ntable(object)\nfalse(object)\n1.5  stable(o) => !false(o)\n";
+  const auto l = load(load_scene(kRoot + "/examples/scenes/lone.scene.json"),
+                      write_rules("one_rule.mln", rules));
+  MlnScenePrior prior(l.scene, l.model);
+  std::vector<Pose> poses;
+  for (const auto& o : l.scene.objects) poses.push_back(o.pose_table);
+  const auto first = prior.evaluate(poses);
+  EXPECT_NEAR(first.log_prior, 2 * std::log(1 + std::exp(1.5)), 1e-9);
+  EXPECT_FALSE(first.cache_hit);
+  const auto second = prior.evaluate(poses);
+  EXPECT_TRUE(second.cache_hit);
+  EXPECT_EQ(prior.stats().groundings, 1u);
+  // Lifted 1 mm the mug still stands on the table: same evidence, same cached prior.
+  poses[0].translation().z() += 0.001;
+  const auto lifted = prior.evaluate(poses);
+  EXPECT_TRUE(lifted.cache_hit);
+  EXPECT_EQ(lifted.log_prior, first.log_prior);
+  // Tipped over 45 degrees it is not stable: its grounding is true by evidence (w) and
+  // false(mug) is free (log 2).
+  poses[0].linear() =
+      Eigen::AngleAxisd(0.785, Eigen::Vector3d::UnitX()).toRotationMatrix() * poses[0].linear();
+  const auto tipped = prior.evaluate(poses);
+  EXPECT_NEAR(tipped.log_prior, std::log(1 + std::exp(1.5)) + 1.5 + std::log(2.0), 1e-9);
+}
+
+TEST(Analyze, HardRuleBrokenMeansPriorZero) {
+  // A hard rule the sunk example breaks: nothing may intersect the table.
+  const std::string rules =
+      "table(object)\nintersect(object, object)\nfalse(object)\n"
+      "table(t) => !intersect(t, o).\n1  false(o)\n";
+  const auto l = load(load_scene(kRoot + "/examples/scenes/sunk.scene.json"),
+                      write_rules("no_sinking.mln", rules));
+  MlnScenePrior prior(l.scene, l.model);
+  std::vector<Pose> poses;
+  for (const auto& o : l.scene.objects) poses.push_back(o.pose_table);
+  const auto e = prior.evaluate(poses);
+  EXPECT_EQ(e.log_prior, -std::numeric_limits<double>::infinity());
+  EXPECT_FALSE(e.violation.empty());
+  // The keypoints agree with the sunk pose, so no hypothesis near it satisfies the rule: the
+  // analysis says so instead of reporting marginals of an impossible world.
+  try {
+    (void)analyze_scene(l.scene, l.model, {});
+    ADD_FAILURE() << "expected PriorError";
+  } catch (const PriorError& err) {
+    EXPECT_NE(std::string(err.what()).find("table(t) => !intersect(t,o)"), std::string::npos)
+        << err.what();
+  }
+}
+
+}  // namespace
+}  // namespace ksmc::scene
