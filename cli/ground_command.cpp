@@ -1,20 +1,246 @@
-// SCAFFOLD: replaced by the ground command's implementation.
+// `ksmc ground MODEL.mln -e EVIDENCE.db -q QUERY [--stats] [--dump text|wcnf] [-o FILE] ...`:
+// ground the model against the evidence; print statistics (atoms by kind, features and clauses
+// per formula, components, time and memory per phase) or dump the network.
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <fstream>
 #include <iostream>
+#include <memory>
+#include <sstream>
 
 #include "cli/commands.hpp"
+#include "engine/ground/dump.hpp"
+#include "engine/ground/grounder.hpp"
+#include "engine/model/model_text.hpp"
+#include "engine/model/normal_form.hpp"
+#include "fmt/format.h"
+#include "grammar/parse.hpp"
+
+#include <sys/resource.h>
 
 namespace ksmc::cli {
 
-void add_ground_command(CLI::App& app, Runner& run) {
-  auto* cmd = app.add_subcommand("ground", "(not implemented yet)");
-  cmd->allow_extras();
-  cmd->callback([&run] {
-    run = [] {
-      std::cerr << "ksmc ground: not implemented yet\n";
+namespace {
+
+struct GroundArgs {
+  std::string model;
+  std::vector<std::string> evidence;
+  std::vector<std::string> query;
+  std::vector<std::string> query_files;
+  bool stats = false;
+  std::string dump;
+  std::string weight_split = "formula";
+  std::vector<std::string> cw, ow;
+  std::uint64_t max_ground = engine::GroundOptions{}.max_ground;
+  bool no_unconstrained_query = false;
+  std::string dialect = "alchemy";
+  std::string output;
+  WarningFlags warnings;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+double peak_mb() {
+  struct rusage ru {};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+
+/// Resolves `--cw`/`--ow` names; unknown names are errors.
+bool resolve_names(const engine::Model& m, const std::vector<std::string>& names, const char* flag,
+                   std::vector<engine::PredId>& out, grammar::Diagnostics& diags) {
+  bool ok = true;
+  for (const std::string& n : names) {
+    auto p = m.find_predicate(n);
+    if (!p) {
+      diags.error(grammar::SourceLoc{}, fmt::format("{}: unknown predicate {}", flag, n));
+      ok = false;
+    } else {
+      out.push_back(*p);
+    }
+  }
+  return ok;
+}
+
+std::string stats_text(const grammar::SourceManager& sources, const engine::Model& m,
+                       const engine::GroundNetwork& net, double t_parse, double t_build) {
+  const engine::GroundStats& st = net.stats();
+  std::string out;
+  out += fmt::format(
+      "atoms: {} in the network ({} query, {} hidden); {} evidence atoms fixed ({} by mutex "
+      "blocks); {} unknown atoms in no ground formula left out\n",
+      net.num_atoms(), st.query_atoms, st.hidden_atoms, st.evidence_atoms, st.mutex_forced_atoms,
+      st.unconstrained_atoms_outside);
+  std::uint64_t features = 0, clauses = 0;
+  for (auto f : st.features_per_formula) features += f;
+  for (auto c : st.clauses_per_formula) clauses += c;
+  out += fmt::format("features: {} ({} from formulas, {} soft evidence), clauses: {}, blocks: {}\n",
+                     net.num_features(), features, st.soft_evidence_features, net.num_clauses(),
+                     net.num_blocks());
+  std::size_t largest = 0;
+  for (std::size_t c = 0; c < net.num_components(); ++c) {
+    largest = std::max(largest, net.component_atoms(c).size());
+  }
+  out += fmt::format("components: {}, largest {} atoms\n", net.num_components(), largest);
+  out += fmt::format("log_constant: {}\n", engine::format_weight(net.log_constant()));
+  out += "per formula: features, clauses; groundings (true / false by evidence)\n";
+  for (std::size_t i = 0; i < m.formulas.size(); ++i) {
+    const engine::WeightedFormula& wf = m.formulas[i];
+    std::string where = grammar::format_location(sources, wf.loc);
+    if (!wf.expansion.empty()) where += " " + wf.expansion;
+    out += fmt::format("  {} {} {}: {} features, {} clauses; {} groundings ({} / {}): {}\n", i + 1,
+                       where, wf.hard ? "hard" : engine::format_weight(wf.weight),
+                       st.features_per_formula[i], st.clauses_per_formula[i],
+                       st.groundings_per_formula[i], st.true_by_evidence_per_formula[i],
+                       st.false_by_evidence_per_formula[i], wf.text);
+  }
+  out +=
+      fmt::format("time: parse {:.3f} s, build {:.3f} s, ground {:.3f} s; peak memory {:.1f} MB\n",
+                  t_parse, t_build, st.seconds, peak_mb());
+  return out;
+}
+
+int run_ground(const GroundArgs& args) {
+  grammar::SourceManager sources;
+  grammar::Diagnostics diags(args.warnings.options());
+  const auto fail = [&] {
+    print_diagnostics(diags, sources);
+    return kBadInput;
+  };
+  grammar::ParseOptions popt;
+  popt.dialect = args.dialect == "pracmln" ? grammar::Dialect::Pracmln : grammar::Dialect::Alchemy;
+  // Parse and build as cli/load.hpp does, timed separately.
+  const auto t0 = std::chrono::steady_clock::now();
+  auto mln = grammar::parse_mln_file(args.model, sources, diags, popt);
+  if (!mln) {
+    if (!diags.has_errors()) std::cerr << "ksmc ground: cannot read " << args.model << '\n';
+    return fail();
+  }
+  std::vector<grammar::ast::DbFile> dbs;
+  for (const std::string& path : args.evidence) {
+    auto db = grammar::parse_db_file(path, sources, diags);
+    if (!db) {
+      if (!diags.has_errors()) std::cerr << "ksmc ground: cannot read " << path << '\n';
+      return fail();
+    }
+    dbs.push_back(std::move(*db));
+  }
+  if (diags.has_errors()) return fail();
+  const double t_parse = seconds_since(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+  auto built = engine::build_model(*mln, dbs, diags);
+  if (!built || diags.has_errors()) return fail();
+  // One world: the databases of all evidence files together (several `---` databases in one
+  // file are separate worlds, for learning).
+  engine::Database db;
+  for (std::size_t i = 0; i < dbs.size(); ++i) {
+    if (dbs[i].databases.size() > 1) {
+      diags.error(grammar::SourceLoc{}, fmt::format("not supported yet: grounding several databases at "
+                                           "once ({} has {})",
+                                           args.evidence[i], dbs[i].databases.size()));
+      return fail();
+    }
+  }
+  for (engine::Database& d : built->databases) {
+    for (auto& a : d.atoms) db.atoms.push_back(std::move(a));
+    for (auto p : d.declared_closed) db.declared_closed.push_back(p);
+  }
+  engine::Model model = args.weight_split == "clauses"
+                            ? engine::split_weights_over_clauses(built->model)
+                            : std::move(built->model);
+  std::vector<grammar::ast::QueryItem> items;
+  for (const std::string& q : args.query) {
+    auto parsed = grammar::parse_query_text("-q", q, sources, diags);
+    if (parsed) items.insert(items.end(), parsed->begin(), parsed->end());
+  }
+  for (const std::string& path : args.query_files) {
+    std::ifstream in(path);
+    if (!in) {
+      std::cerr << "ksmc ground: cannot read " << path << '\n';
       return kBadInput;
-    };
-  });
+    }
+    std::stringstream text;
+    text << in.rdbuf();
+    auto parsed = grammar::parse_query_text(path, text.str(), sources, diags);
+    if (parsed) items.insert(items.end(), parsed->begin(), parsed->end());
+  }
+  if (diags.has_errors()) return fail();
+  auto query = engine::resolve_query(model, items, diags);
+  engine::GroundOptions options;
+  options.max_ground = args.max_ground;
+  options.include_unconstrained_query_atoms = !args.no_unconstrained_query;
+  bool names_ok = resolve_names(model, args.cw, "--cw", options.closed_world, diags);
+  names_ok = resolve_names(model, args.ow, "--ow", options.open_world, diags) && names_ok;
+  if (!query || !names_ok || diags.has_errors()) return fail();
+  const double t_build = seconds_since(t1);
+
+  auto net = engine::ground(model, db, *query, options, diags);
+  print_diagnostics(diags, sources);
+  if (!net || diags.has_errors()) return kBadInput;
+
+  std::string dumped;
+  try {
+    if (args.dump == "text") dumped = engine::dump_text(model, *net);
+    if (args.dump == "wcnf") dumped = engine::dump_wcnf(model, *net);
+  } catch (const engine::DumpError& e) {
+    std::cerr << "ksmc ground: error: " << e.what() << '\n';
+    return kBadInput;
+  }
+  const std::string stats = stats_text(sources, model, *net, t_parse, t_build);
+  if (args.dump.empty()) {
+    dumped = stats;
+  } else if (args.stats) {
+    (args.output.empty() ? std::cerr : std::cout) << stats << std::flush;
+  }
+  if (!args.output.empty()) {
+    if (std::string err = write_file_atomically(args.output, dumped); !err.empty()) {
+      std::cerr << "ksmc ground: " << err << '\n';
+      return kBadInput;
+    }
+  } else {
+    std::cout << dumped << std::flush;
+  }
+  return kOk;
+}
+
+}  // namespace
+
+void add_ground_command(CLI::App& app, Runner& run) {
+  auto args = std::make_shared<GroundArgs>();
+  auto* cmd = app.add_subcommand(
+      "ground", "Ground a model against evidence; print statistics or dump the network");
+  cmd->add_option("model", args->model, "The .mln file")->required();
+  cmd->add_option("-e,--evidence", args->evidence, "Evidence .db file (repeatable)");
+  cmd->add_option("-q,--query", args->query,
+                  "Query predicates and atoms, e.g. 'Smokes,Friends(Anna,x)' (repeatable)");
+  cmd->add_option("--query-file", args->query_files,
+                  "File of query atoms or predicates, one or more a line (repeatable)");
+  cmd->add_flag("--stats", args->stats,
+                "Print statistics also with --dump (to stderr when the dump goes to stdout)");
+  cmd->add_option("--dump", args->dump, "Write the ground network: text or wcnf")
+      ->check(CLI::IsMember({"text", "wcnf"}));
+  cmd->add_option("--weight-split", args->weight_split,
+                  "formula: one feature per ground formula (default); clauses: Alchemy's "
+                  "semantics, the weight divided among the formula's CNF clauses")
+      ->check(CLI::IsMember({"formula", "clauses"}))
+      ->capture_default_str();
+  cmd->add_option("--cw", args->cw, "Closed-world predicates (comma-separated)")->delimiter(',');
+  cmd->add_option("--ow", args->ow, "Open-world predicates (comma-separated)")->delimiter(',');
+  cmd->add_option("--max-ground", args->max_ground,
+                  "Stop with an error when a formula would have more candidate groundings")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--no-unconstrained-query", args->no_unconstrained_query,
+                "Leave out query atoms that are in no ground formula and no block");
+  cmd->add_option("--dialect", args->dialect,
+                  "Precedence of ^ and v: alchemy (^ binds tighter) or pracmln (v binds tighter)")
+      ->check(CLI::IsMember({"alchemy", "pracmln"}))
+      ->capture_default_str();
+  cmd->add_option("-o,--output", args->output, "Write the output to FILE (atomically)");
+  add_warning_flags(*cmd, args->warnings);
+  cmd->callback([&run, args] { run = [args] { return run_ground(*args); }; });
 }
 
 }  // namespace ksmc::cli

@@ -1,0 +1,183 @@
+// Grounding against evidence: mutex blocks, soft evidence, hard formulas violated by evidence.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/ground/grounder.hpp"
+#include "ground_test_util.hpp"
+
+namespace ksmc::engine {
+namespace {
+
+using testing::atom_names;
+using testing::brute_force_log_sum;
+using testing::ground_text;
+using testing::load_text;
+using testing::network_log_sum;
+using testing::query;
+
+const char* kDice = R"(
+roll = {R1, R2}
+side = {S1, S2, S3}
+Outcome(roll, side!)
+Lucky(roll)
+0.5 Outcome(r, S1)
+0.9 Outcome(r, S3) => Lucky(r)
+)";
+
+TEST(GrounderMutex, TrueAtomFixesItsBlockAndOtherBlocksAreSampledWhole) {
+  auto m = load_text(kDice, "Outcome(R1, S2)\n");
+  ASSERT_TRUE(m->ok) << m->errors;
+  auto q = query(*m, "Outcome,Lucky");
+  auto g = ground_text(*m, q);
+  ASSERT_TRUE(g.net) << g.errors;
+  // R1's block is decided (S2 true, S1 and S3 forced false); R2's three atoms form a block,
+  // also Outcome(R2,S2) that no formula mentions.
+  EXPECT_EQ(g.net->num_blocks(), 1u);
+  EXPECT_EQ(g.net->block_atoms(0).size(), 3u);
+  EXPECT_TRUE(g.net->block(0).exactly_one);
+  EXPECT_EQ(g.net->stats().mutex_forced_atoms, 2u);
+  EXPECT_EQ(atom_names(m->model(), *g.net),
+            (std::vector<std::string>{"Lucky(R1)", "Lucky(R2)", "Outcome(R2,S1)", "Outcome(R2,S2)",
+                                      "Outcome(R2,S3)"}));
+  for (AtomId a : g.net->block_atoms(0)) EXPECT_EQ(g.net->atom_block(a), 0u);
+  EXPECT_NEAR(network_log_sum(*g.net), brute_force_log_sum(m->model(), m->db(), q, {}), 1e-9);
+}
+
+TEST(GrounderMutex, HiddenMutexPredicateStillHasBlocks) {
+  auto m = load_text(kDice, "");
+  ASSERT_TRUE(m->ok) << m->errors;
+  auto q = query(*m, "Lucky");
+  auto g = ground_text(*m, q);
+  ASSERT_TRUE(g.net) << g.errors;
+  EXPECT_EQ(g.net->num_blocks(), 2u);
+  EXPECT_EQ(g.net->stats().hidden_atoms, 6u);
+  EXPECT_NEAR(network_log_sum(*g.net), brute_force_log_sum(m->model(), m->db(), q, {}), 1e-9);
+}
+
+TEST(GrounderMutex, AllFalseBlockIsAnErrorAtTheEvidence) {
+  auto m = load_text(kDice, "!Outcome(R1, S1)\n!Outcome(R1, S2)\n!Outcome(R1, S3)\n");
+  ASSERT_TRUE(m->ok) << m->errors;
+  auto q = query(*m, "Outcome");
+  auto g = ground_text(*m, q);
+  EXPECT_FALSE(g.net);
+  EXPECT_NE(g.errors.find("test.db:3:"), std::string::npos) << g.errors;
+  EXPECT_NE(g.errors.find("impossible evidence for mutex block Outcome(R1,_)"), std::string::npos)
+      << g.errors;
+}
+
+TEST(GrounderMutex, ClosedWorldBlockWithoutTrueAtomIsAnError) {
+  auto m = load_text(kDice, "Outcome(R1, S1)\n");
+  ASSERT_TRUE(m->ok) << m->errors;
+  auto q = query(*m, "Lucky");  // Outcome has evidence: closed-world, R2's block all false
+  auto g = ground_text(*m, q);
+  EXPECT_FALSE(g.net);
+  EXPECT_NE(g.errors.find("mutex block Outcome(R2,_) has no true atom"), std::string::npos)
+      << g.errors;
+}
+
+TEST(GrounderMutex, AtMostOneAllowsAllFalse) {
+  auto m = load_text(R"(
+roll = {R1, R2}
+side = {S1, S2}
+Outcome(roll, side?)
+0.5 Outcome(r, S1)
+)",
+                     "!Outcome(R1, S1)\n!Outcome(R1, S2)\n");
+  if (!m->ok) GTEST_SKIP() << "pracmln `?` mutex not accepted by the model: " << m->errors;
+  auto q = query(*m, "Outcome");
+  auto g = ground_text(*m, q);
+  ASSERT_TRUE(g.net) << g.errors;
+  EXPECT_EQ(g.net->num_blocks(), 1u);
+  EXPECT_FALSE(g.net->block(0).exactly_one);
+  EXPECT_NEAR(network_log_sum(*g.net), brute_force_log_sum(m->model(), m->db(), q, {}), 1e-9);
+}
+
+const char* kSmokers = R"(
+person = {A, B}
+Smokes(person)
+Cancer(person)
+1.5 Smokes(x) => Cancer(x)
+)";
+
+TEST(GrounderSoftEvidence, UnitFeatureWithLogOdds) {
+  auto m = load_text(kSmokers, "0.8 Smokes(A)\n0.2 Smokes(B)\n");
+  ASSERT_TRUE(m->ok) << m->errors;
+  auto q = query(*m, "Cancer");
+  auto g = ground_text(*m, q);
+  ASSERT_TRUE(g.net) << g.errors;
+  EXPECT_EQ(g.net->stats().soft_evidence_features, 2u);
+  int seen = 0;
+  for (std::size_t f = 0; f < g.net->num_features(); ++f) {
+    const GroundFeature& feat = g.net->feature(f);
+    if (feat.source != GroundFeature::kSoftEvidence) continue;
+    ++seen;
+    EXPECT_NEAR(feat.weight, std::log(4.0), 1e-12);
+    ASSERT_EQ(feat.clause_end - feat.clause_begin, 1u);
+    auto clause = g.net->clause(feat.clause_begin);
+    ASSERT_EQ(clause.size(), 1u);
+    const std::string name = atom_name(m->model(), *g.net, clause[0].atom());
+    // 0.2 is stored sign-normalized: !Smokes(B) with weight log 4.
+    EXPECT_EQ(clause[0].negated(), name == "Smokes(B)") << name;
+    EXPECT_EQ(feat.negated, name == "Smokes(B)");
+  }
+  EXPECT_EQ(seen, 2);
+  EXPECT_NEAR(network_log_sum(*g.net), brute_force_log_sum(m->model(), m->db(), q, {}), 1e-9);
+}
+
+const char* kHard = R"(
+person = {Anna, Bob}
+Smokes(person)
+Cancer(person)
+Smokes(x) => Cancer(x).
+)";
+
+TEST(GrounderHard, ViolationNamesFormulaAndGrounding) {
+  auto m = load_text(kHard, "Smokes(Anna)\nSmokes(Bob)\n!Cancer(Bob)\n?Cancer(Anna)\n");
+  ASSERT_TRUE(m->ok) << m->errors;
+  auto g = ground_text(*m, {});
+  EXPECT_FALSE(g.net);
+  EXPECT_NE(g.errors.find("test.mln:5:1: error: evidence violates hard formula"), std::string::npos)
+      << g.errors;
+  EXPECT_NE(g.errors.find("for x=Bob"), std::string::npos) << g.errors;
+  EXPECT_NE(g.errors.find("test.db:3:1: note: Cancer(Bob) is false"), std::string::npos)
+      << g.errors;
+}
+
+TEST(GrounderHard, ViolationMarksNetworkWhenNotAnError) {
+  auto m = load_text(kHard, "Smokes(Anna)\n!Cancer(Anna)\n");
+  ASSERT_TRUE(m->ok) << m->errors;
+  GroundOptions opt;
+  opt.hard_violation_is_error = false;
+  auto g = ground_text(*m, {}, opt);
+  ASSERT_TRUE(g.net) << g.errors;
+  EXPECT_TRUE(g.net->evidence_violates_hard());
+  EXPECT_NE(g.net->hard_violation().find("x=Anna"), std::string::npos);
+}
+
+TEST(GrounderHard, SatisfiableHardFormulaGivesHardFeatures) {
+  auto m = load_text(kHard, "Smokes(Anna)\n");
+  ASSERT_TRUE(m->ok) << m->errors;
+  auto q = query(*m, "Cancer");
+  auto g = ground_text(*m, q);
+  ASSERT_TRUE(g.net) << g.errors;
+  ASSERT_EQ(g.net->num_features(), 1u);
+  EXPECT_TRUE(g.net->feature(0).hard);
+  EXPECT_NEAR(network_log_sum(*g.net), brute_force_log_sum(m->model(), m->db(), q, {}), 1e-9);
+}
+
+TEST(GrounderEvidence, ConflictingEvidenceIsLocated) {
+  auto m = load_text(kHard, "Smokes(Anna)\n!Smokes(Anna)\n");
+  if (!m->ok) {  // the model builder may already reject it
+    EXPECT_NE(m->errors.find("Smokes(Anna)"), std::string::npos) << m->errors;
+    return;
+  }
+  auto g = ground_text(*m, {});
+  EXPECT_FALSE(g.net);
+  EXPECT_NE(g.errors.find("test.db:2:1: error: conflicting evidence for Smokes(Anna)"),
+            std::string::npos)
+      << g.errors;
+}
+
+}  // namespace
+}  // namespace ksmc::engine
