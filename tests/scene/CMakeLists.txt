@@ -4,7 +4,7 @@ ksmc_add_test(scene_evidence_test SOURCES evidence_test.cpp evidence_property_te
               LIBS ksmc::scene)
 ksmc_add_test(scene_io_test SOURCES io_test.cpp constant_name_test.cpp examples_test.cpp
               LIBS ksmc::scene)
-ksmc_add_test(scene_rules_test SOURCES rules_test.cpp LIBS ksmc::scene)
+ksmc_add_test(scene_rules_test SOURCES rules_test.cpp end_to_end_test.cpp LIBS ksmc::scene)
 # camera, likelihood, DDMCMC, scene graph (ddmcmc engineer)
 ksmc_add_test(scene_likelihood_test SOURCES camera_test.cpp likelihood_test.cpp
               LIBS ksmc::scene ${OpenCV_LIBS})

@@ -1,0 +1,78 @@
+// End to end through the library: the Fig. 1 scene, its evidence as a Database, grounded with
+// rules/tabletop.mln and solved exactly. The paper's reading of Fig. 1: 6 is a false estimate,
+// 5 has something hidden under it (decision threshold 0.6), the others are neither (< 0.4).
+#include <gtest/gtest.h>
+
+#include <map>
+#include <string>
+
+#include "engine/ground/grounder.hpp"
+#include "engine/infer/inference.hpp"
+#include "scene/evidence.hpp"
+#include "scene/io.hpp"
+#include "scene/rules.hpp"
+
+namespace ksmc::scene {
+namespace {
+
+const std::string kRoot = KSMC_SOURCE_DIR;
+
+std::map<std::string, double> query_marginals(const std::string& scene_file,
+                                              const std::string& rules_file) {
+  const Scene scene = load_scene(kRoot + "/examples/scenes/" + scene_file);
+  grammar::SourceManager sources;
+  grammar::Diagnostics diags;
+  auto sm = load_scene_rules(kRoot + "/rules/" + rules_file, scene, sources, diags);
+  EXPECT_TRUE(sm) << diags.render(sources);
+  if (!sm) return {};
+  const engine::Database db = evidence_database(*sm, compute_evidence(scene, {}));
+  std::vector<engine::QueryPattern> query;
+  for (const char* name : {"hidden", "false"})
+    query.push_back({*sm->model.find_predicate(name), {}});
+  auto net = engine::ground(sm->model, db, query, {}, diags);
+  EXPECT_TRUE(net) << diags.render(sources);
+  if (!net) return {};
+  const engine::InferenceResult r = engine::infer_exact(*net);
+  EXPECT_TRUE(r.converged);
+  std::map<std::string, double> out;
+  for (std::size_t a = 0; a < net->num_atoms(); ++a) {
+    const auto id = engine::make_id<engine::AtomId>(a);
+    if (net->is_query(id)) out[engine::atom_name(sm->model, *net, id)] = r.marginals[a];
+  }
+  return out;
+}
+
+TEST(SceneEndToEnd, Fig1FalseAndHidden) {
+  for (const char* rules : {"tabletop.mln", "tabletop_soft_core.mln"}) {
+    const auto m = query_marginals("fig1.scene.json", rules);
+    ASSERT_EQ(m.count("false(6)"), 1u) << rules;
+    EXPECT_GT(m.at("false(6)"), 0.6) << rules;
+    EXPECT_GT(m.at("hidden(5)"), 0.6) << rules;
+    for (const char* o : {"1", "2", "3", "5"})
+      EXPECT_LT(m.at(std::string("false(") + o + ")"), 0.4) << rules << " " << o;
+    for (const char* o : {"1", "2", "3"})
+      EXPECT_LT(m.at(std::string("hidden(") + o + ")"), 0.4) << rules << " " << o;
+    EXPECT_NEAR(m.at("false(T)"), 0.0, 1e-12) << rules;   // hard rule r7
+    EXPECT_NEAR(m.at("hidden(T)"), 0.0, 1e-12) << rules;  // hard rule r8
+  }
+}
+
+TEST(SceneEndToEnd, SoftCoreVariantGivesTheSameMarginals) {
+  const auto full = query_marginals("fig1.scene.json", "tabletop.mln");
+  const auto core = query_marginals("fig1.scene.json", "tabletop_soft_core.mln");
+  ASSERT_EQ(full.size(), core.size());
+  for (const auto& [atom, p] : full) EXPECT_NEAR(core.at(atom), p, 1e-9) << atom;
+}
+
+TEST(SceneEndToEnd, SunkBoxIsFalse) {
+  const auto m = query_marginals("sunk.scene.json", "tabletop.mln");
+  EXPECT_GT(m.at("false(1)"), 0.6);
+}
+
+TEST(SceneEndToEnd, StackHasNothingHiddenOrFalse) {
+  const auto m = query_marginals("stack2.scene.json", "tabletop.mln");
+  for (const auto& [atom, p] : m) EXPECT_LT(p, 0.4) << atom;
+}
+
+}  // namespace
+}  // namespace ksmc::scene
