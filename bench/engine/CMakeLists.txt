@@ -1,0 +1,8 @@
+# Engine benchmarks (Google Benchmark). Run: build-NAME/bench/engine/bench_ground
+# Whole-command timings (reading included): bench/ground.sh build-NAME/cli/ksmc
+add_executable(bench_ground ground_bench.cpp)
+ksmc_target_defaults(bench_ground)
+target_link_libraries(bench_ground PRIVATE ksmc_ground ksmc_model ksmc::grammar benchmark::benchmark)
+target_compile_definitions(bench_ground PRIVATE
+  KSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  KSMC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
