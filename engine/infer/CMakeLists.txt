@@ -1,6 +1,7 @@
 # engine/infer: exact enumeration, MC-SAT, Gibbs, MaxWalkSAT on a const GroundNetwork.
 add_library(ksmc_infer
   chains.cpp
+  conditionals.cpp
   exact.cpp
   exact_component.cpp
   gibbs.cpp

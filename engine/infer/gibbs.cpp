@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "engine/infer/chains.hpp"
+#include "engine/infer/conditionals.hpp"
 #include "engine/infer/hard_init.hpp"
 #include "engine/infer/inference.hpp"
 #include "engine/infer/plan.hpp"
@@ -53,69 +54,28 @@ class GibbsChain final : public Chain {
 
  private:
   void atom_update(std::uint32_t x) {
-    const double s0 = state_.score();
-    const std::uint64_t h0 = state_.hard_violations();
-    state_.flip(x);
-    double p_flip = 0;
-    if (state_.hard_violations() <= h0) {
-      p_flip = 1.0 / (1.0 + std::exp(s0 - state_.score()));
-    }
-    const bool flipped_value = state_.value(x);
-    cur_[x] = flipped_value ? p_flip : 1.0 - p_flip;
-    if (!rng_.chance(p_flip)) state_.flip(x);
+    const double p_flip = flip_probability(state_, x);
+    cur_[x] = state_.value(x) ? 1.0 - p_flip : p_flip;
+    if (rng_.chance(p_flip)) state_.flip(x);
   }
 
-  // P(block's true atom = y) ∝ exp(score with y true), over the choices that keep hard features.
+  // P(block's true atom = y) ∝ exp(score with y true), over the choices that keep the hard
+  // features (the move Alchemy gets wrong: it weighs atoms by their own flip probabilities).
   void block_update(std::uint32_t b) {
+    const std::size_t current = block_distribution(state_, b, weights_);
     auto atoms = net_->block_atoms(b);
-    const bool exactly_one = net_->block(b).exactly_one;
-    const std::uint32_t t = state_.block_true(b);
-    const double s0 = state_.score();
-    const std::uint64_t h0 = state_.hard_violations();
-    const std::size_t k = atoms.size();
-    // Choice i < k: atom i true; choice k: none (at-most-one blocks only).
-    const std::size_t nchoice = exactly_one ? k : k + 1;
-    logw_.assign(nchoice, -std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < nchoice; ++i) {
-      std::uint32_t y = i < k ? index(atoms[i]) : kNone;
-      if (y == t) {
-        logw_[i] = 0;
-        continue;
-      }
-      if (t != kNone) state_.flip(t);
-      if (y != kNone) state_.flip(y);
-      if (state_.hard_violations() <= h0) logw_[i] = state_.score() - s0;
-      if (y != kNone) state_.flip(y);
-      if (t != kNone) state_.flip(t);
-    }
-    double mx = *std::max_element(logw_.begin(), logw_.end());
-    double total = 0;
-    for (double& w : logw_) {
-      w = std::exp(w - mx);
-      total += w;
-    }
-    double u = rng_.uniform() * total;
-    std::size_t pick = nchoice - 1;
-    for (std::size_t i = 0; i < nchoice; ++i) {
-      if (u < logw_[i]) {
+    for (std::size_t i = 0; i < atoms.size(); ++i) cur_[index(atoms[i])] = weights_[i];
+    double u = rng_.uniform();
+    std::size_t pick = current;
+    for (std::size_t i = 0; i < weights_.size(); ++i) {
+      if (u < weights_[i]) {
         pick = i;
         break;
       }
-      u -= logw_[i];
+      u -= weights_[i];
     }
-    if (logw_[pick] == 0) {
-      // Rounding landed on an excluded choice: keep the current one (its weight is positive).
-      pick = k;
-      for (std::size_t i = 0; i < k; ++i) {
-        if (index(atoms[i]) == t) pick = i;
-      }
-    }
-    for (std::size_t i = 0; i < k; ++i) cur_[index(atoms[i])] = logw_[i] / total;
-    std::uint32_t y = pick < k ? index(atoms[pick]) : kNone;
-    if (y != t) {
-      if (t != kNone) state_.flip(t);
-      if (y != kNone) state_.flip(y);
-    }
+    if (weights_[pick] == 0) pick = current;  // rounding landed on an excluded choice
+    set_block_choice(state_, b, pick);
   }
 
   const GroundNetwork* net_;
@@ -123,7 +83,7 @@ class GibbsChain final : public Chain {
   Rng rng_;
   std::vector<double> cur_;
   std::vector<Variable> vars_;
-  std::vector<double> logw_;
+  std::vector<double> weights_;
 };
 
 }  // namespace

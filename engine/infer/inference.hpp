@@ -53,17 +53,31 @@ struct ExactOptions {
 
 struct McSatOptions {
   SamplerOptions sampler;
-  // SampleSAT (Wei, Erenrich & Selman 2004): WalkSAT moves with probability walksat_probability,
-  // else simulated-annealing moves at `temperature`.
-  double walksat_probability = 0.5;
+  // SampleSAT (Wei, Erenrich & Selman 2004) draws each MC-SAT sample from the states satisfying
+  // the selected features: simulated-annealing moves at `temperature` on random atoms (a block
+  // atom moves its block), mixed with WalkSAT moves with probability walksat_probability while
+  // a selected clause is false. The default is the exact variant: no WalkSAT moves while
+  // sampling and segments of `segment` moves, a segment that ends outside the satisfying set being
+  // undone, which leaves the uniform distribution on that set exactly invariant (the classic
+  // variant, walksat_probability = 0.5 and segment = 0, is near-uniform but measurably biased).
+  // WalkSAT is always used to find the initial state that satisfies the hard features.
+  double walksat_probability = 0.0;
+  /// Segments of this many SampleSAT moves; one that ends outside the satisfying set of the
+  /// selected features is undone (see engine/infer/sample_sat.hpp). 0 = classic SampleSAT: end
+  /// in the last satisfying state visited.
+  std::uint32_t segment = 4;
   double walksat_noise = 0.5;  ///< probability of a random literal in a WalkSAT move
-  double temperature = 0.5;    ///< simulated-annealing temperature (in weight units)
-  /// SampleSAT moves per sample; 0 = automatic: flips_per_atom * (sampled atoms), at least 1000.
+  double temperature = 0.5;    ///< simulated-annealing temperature (per false clause)
+  /// SampleSAT moves per sample; 0 = automatic: flips_per_atom * (sampled atoms), at least 100.
   std::uint32_t max_flips = 0;
   double flips_per_atom = 4.0;  ///< used when max_flips = 0
   /// WalkSAT moves allowed to find the initial state satisfying the hard features, per try
   /// (0 = 100 * clauses, at least 100,000); 10 tries from fresh random states.
   std::uint64_t init_flips = 0;
+  /// Estimate each marginal by the average of its full conditional P(atom | rest of the sample)
+  /// over the samples (Rao-Blackwellization) instead of the average of the atom's value: same
+  /// expectation, lower variance, about one Gibbs sweep of extra work per sample.
+  bool rao_blackwell = true;
   [[nodiscard]] std::string validate() const;
 };
 

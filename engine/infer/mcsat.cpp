@@ -6,10 +6,13 @@
 #include <memory>
 
 #include "engine/infer/chains.hpp"
+#include "engine/infer/conditionals.hpp"
 #include "engine/infer/hard_init.hpp"
 #include "engine/infer/inference.hpp"
 #include "engine/infer/plan.hpp"
 #include "engine/infer/sample_sat.hpp"
+#include "engine/infer/variables.hpp"
+#include "engine/infer/world_state.hpp"
 
 namespace ksmc::engine {
 namespace {
@@ -20,7 +23,12 @@ class McSatChain final : public Chain {
  public:
   McSatChain(const GroundNetwork& net, const SamplingPlan& plan, const McSatOptions& options,
              std::uint64_t seed)
-      : net_(&net), plan_(&plan), sat_(net), rng_(seed), cur_(net.num_atoms(), 0.0) {
+      : net_(&net),
+        plan_(&plan),
+        sat_(net),
+        rng_(seed),
+        cur_(net.num_atoms(), 0.0),
+        rao_blackwell_(options.rao_blackwell) {
     for (std::uint32_t f : plan.features) {
       const GroundFeature& feat = net.feature(f);
       if (feat.hard) {
@@ -34,16 +42,31 @@ class McSatChain final : public Chain {
     params_.walksat_probability = options.walksat_probability;
     params_.noise = options.walksat_noise;
     params_.temperature = options.temperature;
+    params_.segment = options.segment;
     params_.flips =
         options.max_flips > 0
             ? options.max_flips
             : std::max<std::uint64_t>(
-                  1000, static_cast<std::uint64_t>(std::ceil(
-                            options.flips_per_atom * static_cast<double>(plan.atoms.size()))));
+                  100, static_cast<std::uint64_t>(std::ceil(
+                           options.flips_per_atom * static_cast<double>(plan.atoms.size()))));
     HardInitOptions init;
     init.flips = options.init_flips;
     init.noise = options.walksat_noise;
     init_hard_satisfying(sat_, net, rng_, plan.atoms, plan.features, init);
+    if (rao_blackwell_) {
+      world_ = std::make_unique<WorldState>(net);
+      world_->assign(sat_.values());
+      std::vector<std::uint8_t> block_seen(net.num_blocks(), 0);
+      for (std::uint32_t a : plan.atoms) {
+        std::uint32_t b = net.atom_block(make_id<AtomId>(a));
+        if (b == GroundNetwork::kNoBlock) {
+          vars_.push_back({a, false});
+        } else if (block_seen[b] == 0) {
+          block_seen[b] = 1;
+          vars_.push_back({b, true});
+        }
+      }
+    }
   }
 
   void step() override {
@@ -57,7 +80,24 @@ class McSatChain final : public Chain {
       }
     }
     sat_.sample(rng_, params_, plan_->atoms);
-    for (std::uint32_t a : plan_->atoms) cur_[a] = sat_.value(a) ? 1.0 : 0.0;
+    if (!rao_blackwell_) {
+      for (std::uint32_t a : plan_->atoms) cur_[a] = sat_.value(a) ? 1.0 : 0.0;
+      return;
+    }
+    WorldState& w = *world_;
+    for (std::uint32_t a : plan_->atoms) {
+      if (w.value(a) != sat_.value(a)) w.flip(a);
+    }
+    for (const Variable& v : vars_) {
+      if (!v.is_block) {
+        const double p_flip = flip_probability(w, v.id);
+        cur_[v.id] = w.value(v.id) ? 1.0 - p_flip : p_flip;
+        continue;
+      }
+      block_distribution(w, v.id, weights_);
+      auto atoms = net_->block_atoms(v.id);
+      for (std::size_t i = 0; i < atoms.size(); ++i) cur_[index(atoms[i])] = weights_[i];
+    }
   }
 
   [[nodiscard]] std::span<const double> current() const override { return cur_; }
@@ -71,6 +111,10 @@ class McSatChain final : public Chain {
   std::vector<std::uint32_t> hard_, soft_;
   std::vector<double> select_;
   SampleSatParams params_;
+  bool rao_blackwell_;
+  std::unique_ptr<WorldState> world_;  // the sample with feature-level counts, for conditionals
+  std::vector<Variable> vars_;
+  std::vector<double> weights_;
 };
 
 }  // namespace

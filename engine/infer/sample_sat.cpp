@@ -6,12 +6,30 @@ namespace ksmc::engine::infer_detail {
 
 SatState::SatState(const GroundNetwork& net)
     : net_(&net),
-      occ_(net),
       values_(net.num_atoms(), 0),
       ntrue_(net.num_clauses(), 0),
       active_(net.num_clauses(), 0),
       unsat_pos_(net.num_clauses(), kNone),
       block_true_(net.num_blocks(), kNone) {
+  // Occurrences, one entry per (atom, clause).
+  std::vector<std::vector<Occ>> per_atom(net.num_atoms());
+  for (std::size_t c = 0; c < net.num_clauses(); ++c) {
+    for (Literal l : net.clause(c)) {
+      auto& list = per_atom[index(l.atom())];
+      if (list.empty() || list.back().clause != c)
+        list.push_back({static_cast<std::uint32_t>(c), 0, 0});
+      if (l.negated()) {
+        ++list.back().nneg;
+      } else {
+        ++list.back().npos;
+      }
+    }
+  }
+  occ_begin_.assign(net.num_atoms() + 1, 0);
+  for (std::size_t a = 0; a < net.num_atoms(); ++a) {
+    occ_begin_[a + 1] = occ_begin_[a] + static_cast<std::uint32_t>(per_atom[a].size());
+    occ_.insert(occ_.end(), per_atom[a].begin(), per_atom[a].end());
+  }
   assign(canonical_state(net));
 }
 
@@ -71,20 +89,23 @@ void SatState::activate_feature(std::uint32_t f) {
 void SatState::flip(std::uint32_t atom) {
   const bool now = values_[atom] == 0;
   values_[atom] = now ? 1 : 0;
-  for (std::uint32_t e : occ_.of(atom)) {
-    const std::uint32_t c = e >> 1;
-    if (now != ((e & 1u) != 0)) {
-      if (ntrue_[c]++ == 0 && active_[c] != 0) {
-        std::uint32_t pos = unsat_pos_[c];
-        std::uint32_t last = unsat_.back();
-        unsat_[pos] = last;
-        unsat_pos_[last] = pos;
-        unsat_.pop_back();
-        unsat_pos_[c] = kNone;
-      }
-    } else if (--ntrue_[c] == 0 && active_[c] != 0) {
+  for (const Occ& o : occ(atom)) {
+    const std::uint32_t c = o.clause;
+    const std::uint32_t before = ntrue_[c];
+    // Literals of the atom that were true become false and the others true.
+    const std::uint32_t after = before + (now ? o.npos : o.nneg) - (now ? o.nneg : o.npos);
+    ntrue_[c] = after;
+    if (active_[c] == 0 || (before == 0) == (after == 0)) continue;
+    if (after == 0) {
       unsat_pos_[c] = static_cast<std::uint32_t>(unsat_.size());
       unsat_.push_back(c);
+    } else {
+      std::uint32_t pos = unsat_pos_[c];
+      std::uint32_t last = unsat_.back();
+      unsat_[pos] = last;
+      unsat_pos_[last] = pos;
+      unsat_.pop_back();
+      unsat_pos_[c] = kNone;
     }
   }
   std::uint32_t b = net_->atom_block(make_id<AtomId>(atom));
@@ -106,16 +127,14 @@ void SatState::apply(const Move& m) {
 int SatState::delta_single(std::uint32_t atom) const {
   const bool now = values_[atom] == 0;
   int d = 0;
-  for (std::uint32_t e : occ_.of(atom)) {
-    const std::uint32_t c = e >> 1;
+  for (const Occ& o : occ(atom)) {
+    const std::uint32_t c = o.clause;
     if (active_[c] == 0) continue;
-    if (now != ((e & 1u) != 0)) {
-      d -= ntrue_[c] == 0 ? 1 : 0;
-    } else {
-      d += ntrue_[c] == 1 ? 1 : 0;
-    }
+    const std::uint32_t before = ntrue_[c];
+    const std::uint32_t after = before + (now ? o.npos : o.nneg) - (now ? o.nneg : o.npos);
+    d += (before > 0 ? 0 : 1) - (after > 0 ? 0 : 1);
   }
-  return d;
+  return -d;
 }
 
 int SatState::delta(const Move& m) {
@@ -208,7 +227,16 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
       int d = delta(m);
       if (d <= 0 || (d <= kTable && rng.uniform() < accept[d])) apply(m);
     }
-    if (unsat_.empty()) undo_.clear();
+    if (p.segment == 0) {
+      if (unsat_.empty()) undo_.clear();
+    } else if ((step + 1) % p.segment == 0) {
+      if (!unsat_.empty()) {
+        recording_ = false;
+        for (auto it = undo_.rbegin(); it != undo_.rend(); ++it) flip(*it);
+        recording_ = true;
+      }
+      undo_.clear();
+    }
   }
   recording_ = false;
   // Back to the last satisfying state of the walk.
@@ -251,8 +279,8 @@ void SatState::randomize_with_propagation(Rng& rng, std::span<const std::uint32_
     if (b != GroundNetwork::kNoBlock && fixed[x] == 2) {
       for (AtomId y : net.block_atoms(b)) fix(index(y), index(y) == x);
     }
-    for (std::uint32_t e : occ_.of(x)) {
-      const std::uint32_t c = e >> 1;
+    for (const Occ& o : occ(x)) {
+      const std::uint32_t c = o.clause;
       if (!is_hard(c)) continue;
       std::uint32_t open = 0;
       Literal last{};

@@ -26,6 +26,12 @@ struct SampleSatParams {
   double noise = 0.5;                ///< random literal in a WalkSAT move
   double temperature = 0.5;          ///< SA: a move breaking d clauses is taken w.p. e^{-d/T}
   std::uint64_t flips = 1000;        ///< moves per sample
+  /// 0: classic SampleSAT, end in the last satisfying state visited (near-uniform). k > 0:
+  /// segments of k moves; a segment that ends outside the satisfying set is undone. With
+  /// walksat_probability = 0 every segment is a reversible Metropolis walk at temperature T whose
+  /// stationary law is constant on the satisfying set, so the uniform distribution on that set is
+  /// exactly invariant and MC-SAT is an exact MCMC method.
+  std::uint32_t segment = 0;
 };
 
 class SatState {
@@ -68,8 +74,19 @@ class SatState {
   Move random_move(std::uint32_t atom, Rng& rng) const;
   void walksat_move(Rng& rng, double noise);
 
+  // Per atom, the clauses it occurs in, each once, with how many positive and negative
+  // literals of the atom the clause has (a grounding may repeat an atom: p(x,y) v p(y,x) at x=y).
+  struct Occ {
+    std::uint32_t clause;
+    std::uint16_t npos, nneg;
+  };
+  [[nodiscard]] std::span<const Occ> occ(std::uint32_t atom) const {
+    return {occ_.data() + occ_begin_[atom], occ_.data() + occ_begin_[atom + 1]};
+  }
+
   const GroundNetwork* net_;
-  Occurrences occ_;
+  std::vector<std::uint32_t> occ_begin_;
+  std::vector<Occ> occ_;
   std::vector<std::uint8_t> values_;
   std::vector<std::uint32_t> ntrue_;
   std::vector<std::uint8_t> active_;

@@ -1,0 +1,132 @@
+// Chains on threads: determinism, thread-count independence, R-hat/ESS, stopping, progress.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <mutex>
+
+#include "engine/infer/inference.hpp"
+#include "tests/engine/infer/sampler_models.hpp"
+
+namespace ksmc::engine {
+namespace {
+
+using namespace testing;
+
+McSatOptions four_chains(std::uint32_t threads) {
+  McSatOptions o;
+  o.sampler.exact_below_bits = 0;
+  o.sampler.chains = 4;
+  o.sampler.threads = threads;
+  o.sampler.samples = 500;
+  o.sampler.seed = 42;
+  return o;
+}
+
+TEST(Chains, SameSeedSameMarginalsWhateverTheThreadCount) {
+  SmokersNetwork s = smokers_network();
+  InferenceResult one = infer_mcsat(s.net, four_chains(1));
+  InferenceResult again = infer_mcsat(s.net, four_chains(1));
+  InferenceResult two = infer_mcsat(s.net, four_chains(2));
+  EXPECT_EQ(one.marginals, again.marginals);  // bit for bit
+  EXPECT_EQ(one.marginals, two.marginals);
+  EXPECT_EQ(one.samples, 2000u);
+  EXPECT_EQ(one.chains, 4u);
+  McSatOptions other = four_chains(1);
+  other.sampler.seed = 43;
+  EXPECT_NE(infer_mcsat(s.net, other).marginals, one.marginals);
+}
+
+TEST(Chains, GibbsDeterministicAcrossThreads) {
+  GroundNetwork net = grid_network();
+  GibbsOptions a, b;
+  a.sampler.exact_below_bits = b.sampler.exact_below_bits = 0;
+  a.sampler.chains = b.sampler.chains = 3;
+  a.sampler.threads = 1;
+  b.sampler.threads = 3;
+  EXPECT_EQ(infer_gibbs(net, a).marginals, infer_gibbs(net, b).marginals);
+}
+
+TEST(Chains, RhatNearOneForMixingChainsAndEssPositive) {
+  SmokersNetwork s = smokers_network();
+  InferenceResult r = infer_mcsat(s.net, four_chains(2));
+  ASSERT_FALSE(std::isnan(r.rhat));
+  EXPECT_GE(r.rhat, 1.0);
+  EXPECT_LT(r.rhat, 1.1);
+  EXPECT_TRUE(r.converged);
+  ASSERT_FALSE(std::isnan(r.min_ess));
+  EXPECT_GT(r.min_ess, 50.0);
+  EXPECT_LE(r.min_ess, 2000.0);
+}
+
+TEST(Chains, RhatDetectsChainsStuckInDifferentModes) {
+  // Gibbs cannot leave the model of the EXIST-exactly-one formulas it starts in; chains that
+  // start in different models disagree, and R-hat says so.
+  GroundNetwork net = exist_exactly_one_network();
+  GibbsOptions o;
+  o.sampler.exact_below_bits = 0;
+  o.sampler.chains = 6;
+  o.sampler.samples = 200;
+  InferenceResult r = infer_gibbs(net, o);
+  EXPECT_GT(r.rhat, 1.1);
+  EXPECT_FALSE(r.converged);
+}
+
+TEST(Chains, OneChainHasNoRhat) {
+  GroundNetwork net = grid_network();
+  McSatOptions o;
+  o.sampler.exact_below_bits = 0;
+  InferenceResult r = infer_mcsat(net, o);
+  EXPECT_TRUE(std::isnan(r.rhat));
+  EXPECT_EQ(r.samples, 1000u);
+}
+
+TEST(Chains, CancelBeforeStartThrowsAndTimeBoundStopsEarly) {
+  GroundNetwork net = grid_network();
+  std::atomic<bool> cancel{true};
+  McSatOptions o;
+  o.sampler.exact_below_bits = 0;
+  o.sampler.cancel = &cancel;
+  EXPECT_THROW(infer_mcsat(net, o), InferenceError);
+
+  McSatOptions t;
+  t.sampler.exact_below_bits = 0;
+  t.sampler.samples = 100'000'000;
+  t.sampler.burn_in = 0;
+  t.sampler.max_seconds = 0.2;
+  InferenceResult r = infer_mcsat(net, t);
+  EXPECT_TRUE(r.stopped_early);
+  EXPECT_LT(r.samples, 100'000'000u);
+  EXPECT_GT(r.samples, 0u);
+  EXPECT_NE(r.message.find("time bound"), std::string::npos) << r.message;
+  EXPECT_LT(r.seconds, 5.0);
+}
+
+TEST(Chains, ProgressIsReportedAndReachesOne) {
+  GroundNetwork net = grid_network();
+  std::mutex m;
+  std::vector<double> seen;
+  GibbsOptions o;
+  o.sampler.exact_below_bits = 0;
+  o.sampler.chains = 2;
+  o.sampler.threads = 2;
+  o.sampler.progress = [&](double f) {
+    std::lock_guard<std::mutex> lock(m);
+    seen.push_back(f);
+  };
+  infer_gibbs(net, o);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_NEAR(*std::max_element(seen.begin(), seen.end()), 1.0, 1e-12);
+  for (double f : seen) {
+    EXPECT_GT(f, 0.0);
+    EXPECT_LE(f, 1.0);
+  }
+}
+
+TEST(Chains, DerivedSeedsDiffer) {
+  EXPECT_NE(derive_chain_seed(1, 0), derive_chain_seed(1, 1));
+  EXPECT_NE(derive_chain_seed(1, 0), derive_chain_seed(2, 0));
+  EXPECT_EQ(derive_chain_seed(9, 3), derive_chain_seed(9, 3));
+}
+
+}  // namespace
+}  // namespace ksmc::engine

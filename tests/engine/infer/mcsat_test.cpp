@@ -1,0 +1,158 @@
+// MC-SAT against exact enumeration. Unless a test says otherwise, every component is sampled
+// (exact_below_bits = 0), 10,000 samples (100 burn-in) are drawn and the other options are the
+// defaults. Tolerance: 0.02 absolute on every marginal (measured errors are below 0.015 with
+// Rao-Blackwellization; at the default 1,000 samples they reach 0.05-0.08 on the random networks,
+// which is sampling error: it falls as 1/sqrt(samples)).
+#include <gtest/gtest.h>
+
+#include "engine/infer/inference.hpp"
+#include "tests/engine/infer/sampler_models.hpp"
+
+namespace ksmc::engine {
+namespace {
+
+using namespace testing;
+
+constexpr double kTolerance = 0.02;
+
+McSatOptions sampled(std::uint64_t seed = 7) {
+  McSatOptions o;
+  o.sampler.exact_below_bits = 0;
+  o.sampler.seed = seed;
+  o.sampler.samples = 10000;
+  return o;
+}
+
+TEST(McSat, ProbCogSmokers) {
+  SmokersNetwork s = smokers_network();
+  InferenceResult r = infer_mcsat(s.net, sampled());
+  EXPECT_EQ(r.method, "mcsat");
+  EXPECT_EQ(r.samples, 10000u);
+  EXPECT_LT(max_error(s.net, r), kTolerance);
+  EXPECT_NEAR(r.marginals[index(s.smokes[0])], 0.3537297423387627, kTolerance);
+  EXPECT_NEAR(r.marginals[index(s.cancer[1])], 0.5902867352545694, kTolerance);
+}
+
+TEST(McSat, ProbCogSmokersWithoutRaoBlackwellization) {
+  SmokersNetwork s = smokers_network();
+  McSatOptions o = sampled();
+  o.rao_blackwell = false;
+  o.sampler.samples = 30000;  // indicator averages need more samples for 0.02
+  InferenceResult r = infer_mcsat(s.net, o);
+  EXPECT_LT(max_error(s.net, r), kTolerance);
+}
+
+TEST(McSat, LogisticUnit) {
+  GroundNetwork net = unit_network(1.0);
+  EXPECT_NEAR(infer_mcsat(net, sampled()).marginals[0], 0.731059, kTolerance);
+}
+
+TEST(McSat, BlocksAreSampledAsBlocks) {
+  for (bool exactly_one : {true, false}) {
+    GroundNetwork net = block_network(exactly_one);
+    InferenceResult r = infer_mcsat(net, sampled());
+    EXPECT_LT(max_error(net, r), kTolerance) << "exactly_one=" << exactly_one;
+    McSatOptions plain = sampled();
+    plain.rao_blackwell = false;
+    plain.sampler.samples = 30000;
+    InferenceResult p = infer_mcsat(net, plain);
+    EXPECT_LT(max_error(net, p), kTolerance) << "exactly_one=" << exactly_one;
+    // Block atoms sum to one in an exactly-one block (each indicator sample has one true atom).
+    if (exactly_one) {
+      EXPECT_NEAR(p.marginals[0] + p.marginals[1] + p.marginals[2] + p.marginals[3], 1.0, 1e-12);
+    }
+  }
+}
+
+TEST(McSat, HardEquivalence) {
+  GroundNetwork net = equivalence_network();
+  InferenceResult r = infer_mcsat(net, sampled());
+  EXPECT_LT(max_error(net, r), kTolerance);
+  EXPECT_DOUBLE_EQ(r.marginals[0], r.marginals[1]);
+}
+
+TEST(McSat, ExistExactlyOneByHardFormulas) {
+  GroundNetwork net = exist_exactly_one_network();
+  McSatOptions o = sampled();
+  o.rao_blackwell = false;
+  o.sampler.samples = 30000;
+  EXPECT_LT(max_error(net, infer_mcsat(net, o)), kTolerance);
+  EXPECT_LT(max_error(net, infer_mcsat(net, sampled())), kTolerance);
+}
+
+TEST(McSat, UniformOverModelsOfAHardClause) {
+  // Without Rao-Blackwellization the estimate is the frequency of SampleSAT's solutions, so this
+  // checks that SampleSAT is near-uniform (a first-solution sampler gives P(a) ~ 0.5, not 4/7).
+  GroundNetwork net = hard_or_network();
+  McSatOptions o = sampled();
+  o.rao_blackwell = false;
+  o.sampler.samples = 30000;
+  InferenceResult r = infer_mcsat(net, o);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(r.marginals[a], 4.0 / 7.0, kTolerance);
+}
+
+TEST(McSat, ClassicSampleSatIsCloseButTheExactKernelIsCloser) {
+  // Classic SampleSAT (WalkSAT moves, end in the last satisfying state) is near-uniform only:
+  // summed over a set of random networks its error stays above the exact kernel's at equal
+  // samples. Both are far better than stopping at the first solution.
+  double classic = 0, exact_kernel = 0;
+  for (std::uint64_t seed = 101; seed <= 108; ++seed) {
+    std::size_t n = 5 + seed % 6;
+    GroundNetwork net =
+        random_network(seed, n, 2 * n, seed % 3, seed % 4 == 0 ? 0 : 3, seed % 2 == 0);
+    if (std::isinf(brute_force(net).log_z)) continue;
+    McSatOptions o = sampled(seed);
+    exact_kernel += max_error(net, infer_mcsat(net, o));
+    o.walksat_probability = 0.5;
+    o.segment = 0;
+    classic += max_error(net, infer_mcsat(net, o));
+  }
+  EXPECT_LT(exact_kernel, classic);
+}
+
+TEST(McSat, GridAndStrongChain) {
+  GroundNetwork grid = grid_network();
+  McSatOptions o = sampled();
+  o.sampler.samples = 30000;  // attractive couplings: MC-SAT mixes slower than Gibbs here
+  EXPECT_LT(max_error(grid, infer_mcsat(grid, o)), kTolerance);
+  GroundNetwork chain = strong_chain_network();
+  EXPECT_LT(max_error(chain, infer_mcsat(chain, sampled())), kTolerance);
+}
+
+TEST(McSat, RandomNetworks) {
+  int checked = 0;
+  for (std::uint64_t seed = 101; seed <= 116; ++seed) {
+    std::size_t n = 5 + seed % 6;
+    GroundNetwork net =
+        random_network(seed, n, 2 * n, seed % 3, seed % 4 == 0 ? 0 : 3, seed % 2 == 0);
+    if (std::isinf(brute_force(net).log_z)) continue;
+    McSatOptions o = sampled(seed);
+    o.sampler.samples = 20000;
+    InferenceResult r = infer_mcsat(net, o);
+    EXPECT_LT(max_error(net, r), kTolerance) << "seed " << seed;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+}
+
+TEST(McSat, DefaultOptionsSolveSmallComponentsExactly) {
+  SmokersNetwork s = smokers_network();
+  InferenceResult r = infer_mcsat(s.net);
+  EXPECT_LT(max_error(s.net, r), 1e-12);
+  EXPECT_NE(r.message.find("solved exactly"), std::string::npos) << r.message;
+}
+
+TEST(McSat, UnsatisfiableHardFormulasThrow) {
+  GroundNetwork net;
+  auto a = add_atoms(net, 2);
+  hard(net, {{pos(a[0])}});
+  hard(net, {{neg(a[0]), pos(a[1])}});
+  hard(net, {{neg(a[1])}});
+  net.finalize();
+  McSatOptions o = sampled();
+  o.init_flips = 1000;
+  EXPECT_THROW(infer_mcsat(net, o), InferenceError);
+}
+
+}  // namespace
+}  // namespace ksmc::engine
