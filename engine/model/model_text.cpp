@@ -18,7 +18,8 @@ std::string print_formula_line(const Model& model, const WeightedFormula& wf) {
   std::string f = print_formula(model, wf);
   if (wf.hard) return f + ".";
   if (!wf.has_weight) return f;
-  return format_weight(wf.weight) + " " + f;
+  // Tuffy's `@w`: a weight that learning keeps fixed.
+  return (wf.fixed ? "@" : "") + format_weight(wf.weight) + " " + f;
 }
 
 std::string print_model(const Model& model) {

@@ -13,7 +13,8 @@ namespace ksmc::engine {
 /// "2.19722457733622"): within 1e-15 (relative) of w, and stable under re-reading.
 std::string format_weight(double w);
 
-/// One formula line: `WEIGHT FORMULA`, `FORMULA.` (hard) or `FORMULA` (no weight given).
+/// One formula line: `WEIGHT FORMULA` (`@WEIGHT` when fixed), `FORMULA.` (hard) or `FORMULA`
+/// (no weight given).
 std::string print_formula_line(const Model& model, const WeightedFormula& wf);
 
 /// The whole model: `type = {c1, c2}` for every type with a non-empty domain, every predicate

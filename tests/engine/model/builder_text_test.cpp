@@ -97,7 +97,8 @@ TEST(BuilderText, PrintedModelReadsBackToTheSameModel) {
       "t = {1,...,3}\nOutcome(t, f!)\nFair(t)\n"
       "log(0.9/0.1) Outcome(x, +y)\n"
       "Fair(x) v EXIST y (Outcome(x, y) ^ !(y = F1)).\n"
-      "-0.5 Fair(x) <=> (Outcome(x, F1) ^ Fair(\"odd name\"))\n";
+      "-0.5 Fair(x) <=> (Outcome(x, F1) ^ Fair(\"odd name\"))\n"
+      "@2 Fair(x) => Outcome(x, F1)\n";
   auto first = build_text(source, {}, kQuiet);
   ASSERT_TRUE(first.built) << first.rendered;
   const std::string printed = print_model(first.built->model);
@@ -114,7 +115,45 @@ TEST(BuilderText, PrintedModelReadsBackToTheSameModel) {
     EXPECT_EQ(a[i].variables.size(), b[i].variables.size());
     EXPECT_EQ(a[i].hard, b[i].hard);
     EXPECT_NEAR(a[i].weight, b[i].weight, 1e-12);
+    EXPECT_EQ(a[i].fixed, b[i].fixed);
   }
+}
+
+TEST(BuilderText, QueryItemsResolveWithLocatedErrors) {
+  grammar::SourceManager sources;
+  grammar::Diagnostics diags(kQuiet);
+  auto mln = grammar::parse_mln_text("m.mln",
+                                     "Friends(person, person)\nSmokes(person)\n"
+                                     "1 Friends(x, y) => Smokes(x)\n",
+                                     sources, diags);
+  auto db = grammar::parse_db_text("e.db", "Friends(Anna, Bob)\n", sources, diags);
+  ASSERT_TRUE(mln && db);
+  auto built = build_model(*mln, {*db}, diags);
+  ASSERT_TRUE(built) << diags.render(sources);
+  auto good = grammar::parse_query_text("-q", "Smokes,Friends(Anna,x)", sources, diags);
+  ASSERT_TRUE(good);
+  auto q = resolve_query(built->model, *good, diags);
+  ASSERT_TRUE(q) << diags.render(sources);
+  ASSERT_EQ(q->size(), 2u);
+  EXPECT_TRUE((*q)[0].args.empty());
+  EXPECT_EQ(built->model.constants.name((*q)[1].args.at(0).value()), "Anna");
+  EXPECT_FALSE((*q)[1].args.at(1).has_value());
+  auto bad = grammar::parse_query_text("-q", "Cancer,Smokes(Zed),Friends(Anna)", sources, diags);
+  ASSERT_TRUE(bad);
+  EXPECT_FALSE(resolve_query(built->model, *bad, diags));
+  EXPECT_EQ(diags.render(sources),
+            "-q:1:1: error: unknown predicate 'Cancer' in query\n"
+            "  Cancer,Smokes(Zed),Friends(Anna)\n"
+            "  ^\n"
+            "-q:1:15: error: unknown constant 'Zed' of type 'person' in query\n"
+            "  Cancer,Smokes(Zed),Friends(Anna)\n"
+            "                ^\n"
+            "-q:1:20: error: predicate 'Friends' takes 2 arguments but the query gives 1\n"
+            "  Cancer,Smokes(Zed),Friends(Anna)\n"
+            "                     ^\n"
+            "m.mln:1:1: note: 'Friends' is declared here\n"
+            "  Friends(person, person)\n"
+            "  ^\n");
 }
 
 TEST(BuilderText, WeightSplitOfAlchemySmokingIsTwoClausesOfHalfTheWeight) {
