@@ -266,5 +266,23 @@ TEST(Builder, SingleVariableAndUnusedPredicateWarnings) {
   EXPECT_EQ(strict.diags.size(), 3u);
 }
 
+TEST(Builder, ConstantUsedAtTwoTypesIsAWarning) {
+  // ConstantTable allows a constant in several domains (numbers often are); a name used at two
+  // types is still worth a warning, once per constant.
+  MlnBuilder m;
+  m.pred("Owns", {"person", "thing"}, at(1, 1)).pred("Likes", {"person", "person"}, at(2, 1));
+  m.soft(1, atom("Owns", {cst("Bob", at(3, 8)), cst("Car", at(3, 12))}, at(3, 3)), at(3, 1));
+  m.soft(1, atom("Likes", {cst("Car", at(4, 9)), cst("Bob", at(4, 14))}, at(4, 3)), at(4, 1));
+  m.soft(1, atom("Likes", {cst("Car", at(5, 9)), cst("Bob", at(5, 14))}, at(5, 3)), at(5, 1));
+  auto r = build(m);
+  ASSERT_TRUE(r.built);
+  EXPECT_EQ(r.diags, (std::vector<std::string>{
+                         "4:9: warning: constant 'Car' is used as type 'person' here and as type "
+                         "'thing' before",
+                         "  3:12: note: used as 'thing' here"}));
+  EXPECT_EQ(r.built->model.types[0].domain.size(), 2u);  // person: Bob, Car
+  EXPECT_EQ(r.built->model.types[1].domain.size(), 1u);  // thing: Car
+}
+
 }  // namespace
 }  // namespace ksmc::engine
