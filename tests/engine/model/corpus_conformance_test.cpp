@@ -1,7 +1,8 @@
 // Corpus conformance: every model of the public corpus (alchemy, probcog, pracmln,
 // synthetic-smokers, and the LoMRF models in Alchemy syntax) parses and builds without errors,
 // with its evidence where the two belong together, or is rejected on purpose with a located
-// "not supported yet" error. The table lists each file and its expected status.
+// "not supported yet" error. The table lists each file and its expected status. Clean models
+// also survive print -> re-read -> print unchanged.
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "engine/model/builder.hpp"
+#include "engine/model/model_text.hpp"
 #include "grammar/parse.hpp"
 
 namespace ksmc::engine {
@@ -334,6 +336,14 @@ TEST_P(Corpus, ChecksAsListed) {
     EXPECT_FALSE(diags.has_errors()) << text;
     ASSERT_TRUE(built) << text;
     EXPECT_GE(built->databases.size(), c.evidence.size());
+    // The normalized model reads back to the same text (fully parenthesized, so in any dialect).
+    const std::string printed = print_model(built->model);
+    grammar::Diagnostics again(grammar::WarningOptions{true, {}, false});
+    auto reread = grammar::parse_mln_text("printed.mln", printed, sources, again);
+    ASSERT_TRUE(reread);
+    auto rebuilt = build_model(*reread, {}, again);
+    ASSERT_TRUE(rebuilt) << again.render(sources);
+    EXPECT_EQ(print_model(rebuilt->model), printed);
     return;
   }
   ASSERT_TRUE(diags.has_errors()) << c.model << " was expected to be rejected";
