@@ -1,5 +1,7 @@
 #include "scene/ddmcmc.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,6 +35,98 @@ Pose perturb(const Pose& pose, double sr, double st, std::mt19937_64& rng) {
   return out;
 }
 
+/// The pose moved by a 6-vector x = (rotation vector, translation), as in perturb().
+Pose apply_delta(const Pose& pose, const Eigen::Matrix<double, 6, 1>& x) {
+  Pose out = pose;
+  const Eigen::Vector3d omega = x.head<3>();
+  const double angle = omega.norm();
+  if (angle > 0)
+    out.linear() = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() * pose.linear();
+  out.translation() += x.tail<3>();
+  return out;
+}
+
+/// Cholesky factor of the Laplace approximation's covariance of object i's keypoint likelihood
+/// at `mode`: the inverse of minus the Hessian of log p(D|pose) (central differences in the
+/// apply_delta parameters). nullopt when the Hessian is not negative definite.
+std::optional<Eigen::Matrix<double, 6, 6>> laplace_factor(const Likelihood& lik, std::size_t i,
+                                                          const Pose& mode) {
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  const Vec6 h = (Vec6() << 1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5).finished();
+  auto f = [&](const Vec6& x) { return lik.object_log_likelihood(i, apply_delta(mode, x)); };
+  Eigen::Matrix<double, 6, 6> H;
+  for (int a = 0; a < 6; ++a)
+    for (int b = a; b < 6; ++b) {
+      Vec6 ea = Vec6::Zero(), eb = Vec6::Zero();
+      ea(a) = h(a);
+      eb(b) = h(b);
+      H(a, b) = H(b, a) = (f(ea + eb) - f(ea - eb) - f(-ea + eb) + f(-ea - eb)) / (4 * h(a) * h(b));
+    }
+  if (!H.allFinite()) return std::nullopt;
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> info(-H);
+  if (info.info() != Eigen::Success) return std::nullopt;
+  const Eigen::Matrix<double, 6, 6> cov = info.solve(Eigen::Matrix<double, 6, 6>::Identity());
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> chol(cov);
+  if (chol.info() != Eigen::Success) return std::nullopt;
+  return Eigen::Matrix<double, 6, 6>(chol.matrixL());
+}
+
+Pose laplace_sample(const Pose& mode, const Eigen::Matrix<double, 6, 6>& L, std::mt19937_64& rng) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::Matrix<double, 6, 1> z;
+  for (int k = 0; k < 6; ++k) z(k) = n01(rng);
+  return apply_delta(mode, L * z);
+}
+
+/// The direction (table frame, unit, pointing up) in which the keypoints constrain an object's
+/// position least, with its standard deviation: the top eigenvector of the translation block of
+/// the Laplace covariance L L^T.
+struct WeakDirection {
+  Eigen::Vector3d dir = Eigen::Vector3d::UnitZ();
+  double sigma = 0;
+};
+WeakDirection weak_direction(const Eigen::Matrix<double, 6, 6>& L) {
+  const Eigen::Matrix<double, 6, 6> cov = L * L.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov.bottomRightCorner<3, 3>());
+  WeakDirection w;
+  w.dir = eig.eigenvectors().col(2);
+  if (w.dir.z() < 0) w.dir = -w.dir;
+  w.sigma = std::sqrt(std::max(0.0, eig.eigenvalues()(2)));
+  return w;
+}
+
+/// Lowest and highest z of a box in the table frame.
+std::pair<double, double> z_range(const Pose& pose, const Eigen::Vector3d& half) {
+  const double r = pose.linear().row(2).cwiseAbs().dot(half);
+  return {pose.translation().z() - r, pose.translation().z() + r};
+}
+
+/// The knowledge-driven candidate (paper's DDMCMC with the rules' view of support): object i
+/// slid along its weak direction until its lowest point rests on the table or on the top of a
+/// box below whose footprint holds its centre; nullopt when that needs more than 3 sigma or the
+/// weak direction is nearly horizontal.
+std::optional<Pose> snap_to_support(const Scene& scene, std::span<const Pose> poses, std::size_t i,
+                                    const WeakDirection& weak) {
+  if (weak.sigma <= 0 || weak.dir.z() < 0.2) return std::nullopt;
+  const Pose& p = poses[i];
+  const double bottom = z_range(p, scene.objects[i].half_extents).first;
+  double target = 0;  // the table top
+  for (std::size_t j = 0; j < poses.size(); ++j) {
+    if (j == i) continue;
+    const auto [lo, hi] = z_range(poses[j], scene.objects[j].half_extents);
+    (void)lo;
+    const Eigen::Vector3d local = poses[j].inverse() * p.translation();
+    const auto& h = scene.objects[j].half_extents;
+    const bool over = std::abs(local.x()) <= h.x() && std::abs(local.y()) <= h.y();
+    if (over && hi < p.translation().z() && hi > target) target = hi;
+  }
+  const double lambda = (target - bottom) / weak.dir.z();
+  if (std::abs(lambda) > 3 * weak.sigma || lambda == 0) return std::nullopt;
+  Pose out = p;
+  out.translation() += lambda * weak.dir;
+  return out;
+}
+
 DdmcmcState make_state(std::vector<Pose> poses, double log_likelihood, PriorEvaluation&& prior) {
   DdmcmcState s;
   s.poses = std::move(poses);
@@ -50,6 +144,8 @@ std::string DdmcmcOptions::validate() const {
   if (!(noise_scale > 0) || !std::isfinite(noise_scale))
     return "noise_scale: must be a positive number";
   if (!(pnp_rate >= 0 && pnp_rate <= 1)) return "pnp_rate: must be in [0, 1]";
+  if (!(data_driven_fraction >= 0 && data_driven_fraction <= 1))
+    return "data_driven_fraction: must be in [0, 1]";
   return {};
 }
 
@@ -104,9 +200,17 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
 
   // The data-driven candidates do not depend on the chain state: fit them once.
   std::vector<std::optional<Pose>> pnp(n_obj);
+  std::vector<std::optional<Eigen::Matrix<double, 6, 6>>> laplace(n_obj);
+  std::vector<WeakDirection> weak(n_obj);
   if (options.pnp_candidate)
-    for (std::size_t i = 0; i < n_obj; ++i)
+    for (std::size_t i = 0; i < n_obj; ++i) {
       pnp[i] = pnp_pose(scene, i, scene.objects[i].pose_table);
+      if (pnp[i] && options.data_driven_fraction > 0)
+        laplace[i] = laplace_factor(likelihood, i, *pnp[i]);
+      if (laplace[i]) weak[i] = weak_direction(*laplace[i]);
+    }
+  const auto n_data_driven =
+      static_cast<std::uint32_t>(std::lround(options.data_driven_fraction * options.candidates));
 
   std::vector<std::vector<Pose>> cand_poses;
   std::vector<double> log_w;
@@ -129,8 +233,11 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
       const double rest = total_ll - object_ll[i];
       for (std::uint32_t k = 0; k < options.candidates; ++k) {
         std::vector<Pose> c = current.poses;
-        c[i] = perturb(current.poses[i], options.noise_scale * sig.rot_rad,
-                       options.noise_scale * sig.trans_m, rng);
+        if (laplace[i] && k < n_data_driven)
+          c[i] = laplace_sample(*pnp[i], *laplace[i], rng);
+        else
+          c[i] = perturb(current.poses[i], options.noise_scale * sig.rot_rad,
+                         options.noise_scale * sig.trans_m, rng);
         const double ll = likelihood.object_log_likelihood(i, c[i]);
         cand_object_ll.push_back(ll);
         log_w.push_back(rest + ll);
@@ -145,13 +252,26 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
         log_w.push_back(rest + ll);
         cand_poses.push_back(std::move(c));
       }
+      if (options.snap_candidate && laplace[i]) {
+        if (auto snapped = snap_to_support(scene, current.poses, i, weak[i])) {
+          std::vector<Pose> c = current.poses;
+          c[i] = *snapped;
+          const double ll = likelihood.object_log_likelihood(i, c[i]);
+          cand_object_ll.push_back(ll);
+          log_w.push_back(rest + ll);
+          cand_poses.push_back(std::move(c));
+        }
+      }
     } else {
       for (std::uint32_t k = 0; k < options.candidates; ++k) {
         std::vector<Pose> c(n_obj);
         for (std::size_t i = 0; i < n_obj; ++i) {
           const auto& sig = scene.objects[i].proposal;
-          c[i] = perturb(current.poses[i], options.noise_scale * sig.rot_rad,
-                         options.noise_scale * sig.trans_m, rng);
+          if (laplace[i] && k < n_data_driven)
+            c[i] = laplace_sample(*pnp[i], *laplace[i], rng);
+          else
+            c[i] = perturb(current.poses[i], options.noise_scale * sig.rot_rad,
+                           options.noise_scale * sig.trans_m, rng);
         }
         log_w.push_back(likelihood.log_likelihood(c));
         cand_poses.push_back(std::move(c));

@@ -47,6 +47,17 @@ struct DdmcmcOptions {
   bool pnp_candidate = true;
   /// Probability of offering the PnP candidate after the first sweep. Default 0.1.
   double pnp_rate = 0.1;
+  /// Fraction of the candidates of an object with a PnP fit that are drawn from the Laplace
+  /// approximation of its keypoint likelihood (a Gaussian around the PnP fit whose covariance is
+  /// the inverse of the negative Hessian of the log-likelihood), the rest by Gaussian noise on
+  /// the current pose. These candidates explore the directions the keypoints hardly constrain
+  /// (mostly depth), where the rules can repair the scene graph at little cost in likelihood.
+  /// Default 0.5; 0 gives the paper's Gaussian noise only.
+  double data_driven_fraction = 0.5;
+  /// Per-object moves of an object with a Laplace approximation also offer the current pose slid
+  /// along the direction the keypoints constrain least (mostly depth) until the box rests on the
+  /// table or on the box below it (within 3 sigma of that direction). Default on.
+  bool snap_candidate = true;
   /// Returns the name of the first invalid field with a reason, or empty.
   [[nodiscard]] std::string validate() const;
 };
