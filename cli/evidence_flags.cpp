@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
-#include <map>
 #include <numbers>
 
 namespace ksmc::cli {
@@ -33,13 +32,15 @@ void add_evidence_flags(CLI::App& cmd, scene::EvidenceOptions& options) {
   cmd.add_option("--higher-margin", options.higher_margin_m,
                  "higher(a,b) needs a's position above b's by more than this (metres)")
       ->default_val(defaults.higher_margin_m);
-  const std::map<std::string, scene::HigherRule> rules{
-      {"centre-above-top", scene::HigherRule::CentreAboveTop},
-      {"centre", scene::HigherRule::Centre}};
-  cmd.add_option("--higher", options.higher_rule,
-                 "higher(a,b): centre-above-top (a's centre above b's top) or centre (a's centre "
-                 "above b's centre)")
-      ->transform(CLI::CheckedTransformer(rules, CLI::ignore_case))
+  cmd.add_option_function<std::string>(
+         "--higher",
+         [&options](const std::string& name) {
+           options.higher_rule =
+               name == "centre" ? scene::HigherRule::Centre : scene::HigherRule::CentreAboveTop;
+         },
+         "higher(a,b): centre-above-top (a's centre above b's top) or centre (a's centre above "
+         "b's centre)")
+      ->check(CLI::IsMember({"centre-above-top", "centre"}))
       ->default_str(higher_rule_name(defaults.higher_rule));
 }
 

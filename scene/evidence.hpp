@@ -4,6 +4,7 @@
 /// cross-checked against an exact separating-axis test), classified with tolerances.
 
 #include <cstdint>
+#include <numbers>
 #include <span>
 #include <string>
 #include <vector>
@@ -26,8 +27,8 @@ enum class HigherRule : std::uint8_t {
 struct EvidenceOptions {
   double contact_distance_m = 0.005;  ///< gap up to which two boxes touch (paper: 0.5 cm)
   double intersect_depth_m = 0.002;   ///< penetration depth beyond which boxes intersect
-  double vertical_angle_rad =
-      0.0873;                    ///< a box axis within this angle of table z is vertical (5 deg)
+  /// A box axis within this angle of table z is vertical (5 deg).
+  double vertical_angle_rad = 5.0 * std::numbers::pi / 180.0;
   double higher_margin_m = 0.0;  ///< higher(a,b) needs z_a > z_b + margin (see docs)
   HigherRule higher_rule = HigherRule::CentreAboveTop;  ///< what z_a and z_b are (see HigherRule)
   [[nodiscard]] std::string validate() const;  ///< name of the bad field with reason, or empty
