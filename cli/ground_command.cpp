@@ -50,12 +50,12 @@ double peak_mb() {
 
 /// Resolves `--cw`/`--ow` names; unknown names are errors.
 bool resolve_names(const engine::Model& m, const std::vector<std::string>& names, const char* flag,
-                   std::vector<engine::PredId>& out, grammar::Diagnostics& diags) {
+                   std::vector<engine::PredId>& out) {
   bool ok = true;
   for (const std::string& n : names) {
     auto p = m.find_predicate(n);
     if (!p) {
-      diags.error(grammar::SourceLoc{}, fmt::format("{}: unknown predicate {}", flag, n));
+      std::cerr << fmt::format("ksmc ground: error: {}: unknown predicate {}\n", flag, n);
       ok = false;
     } else {
       out.push_back(*p);
@@ -137,10 +137,11 @@ int run_ground(const GroundArgs& args) {
   engine::Database db;
   for (std::size_t i = 0; i < dbs.size(); ++i) {
     if (dbs[i].databases.size() > 1) {
-      diags.error(grammar::SourceLoc{}, fmt::format("not supported yet: grounding several databases at "
-                                           "once ({} has {})",
-                                           args.evidence[i], dbs[i].databases.size()));
-      return fail();
+      std::cerr << fmt::format(
+          "ksmc ground: error: not supported yet: grounding several databases at once ({} has "
+          "{}, separated by ---)\n",
+          args.evidence[i], dbs[i].databases.size());
+      return kBadInput;
     }
   }
   for (engine::Database& d : built->databases) {
@@ -171,8 +172,8 @@ int run_ground(const GroundArgs& args) {
   engine::GroundOptions options;
   options.max_ground = args.max_ground;
   options.include_unconstrained_query_atoms = !args.no_unconstrained_query;
-  bool names_ok = resolve_names(model, args.cw, "--cw", options.closed_world, diags);
-  names_ok = resolve_names(model, args.ow, "--ow", options.open_world, diags) && names_ok;
+  bool names_ok = resolve_names(model, args.cw, "--cw", options.closed_world);
+  names_ok = resolve_names(model, args.ow, "--ow", options.open_world) && names_ok;
   if (!query || !names_ok || diags.has_errors()) return fail();
   const double t_build = seconds_since(t1);
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "engine/ground/grounder.hpp"
+#include "engine/model/model_text.hpp"
 
 namespace ksmc::engine {
 
@@ -31,7 +32,7 @@ std::string clause_text(const Model& model, const GroundNetwork& net, std::size_
 
 std::string source_text(const GroundFeature& f) {
   if (f.source == GroundFeature::kSoftEvidence) return "soft-evidence";
-  return fmt::format("formula {}", f.source);
+  return fmt::format("formula {}", f.source + 1);  // 1-based, as `ksmc check --cnf`
 }
 
 }  // namespace
@@ -52,12 +53,12 @@ std::string dump_text(const Model& model, const GroundNetwork& net) {
     out += '\n';
   }
   out += fmt::format("features {}, clauses {}, log_constant {}\n", net.num_features(),
-                     net.num_clauses(), net.log_constant());
+                     net.num_clauses(), format_weight(net.log_constant()));
   for (std::size_t f = 0; f < net.num_features(); ++f) {
     const GroundFeature& feat = net.feature(f);
-    out += fmt::format("{} {}{} {}:", f,
-                       feat.hard ? std::string("hard") : fmt::format("{}", feat.weight),
-                       feat.negated ? " negated" : "", source_text(feat));
+    out +=
+        fmt::format("{} {}{} {}:", f, feat.hard ? std::string("hard") : format_weight(feat.weight),
+                    feat.negated ? " negated" : "", source_text(feat));
     for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) {
       out += c == feat.clause_begin ? " " : " ^ ";
       const bool paren = feat.clause_end - feat.clause_begin > 1 && net.clause(c).size() > 1;
@@ -116,7 +117,7 @@ std::string dump_wcnf(const Model& model, const GroundNetwork& net, const DumpOp
   out +=
       fmt::format("c soft weights are feature weights x {} rounded; {} rounded to 0 and left out\n",
                   options.wcnf_scale, dropped);
-  out += fmt::format("c log_constant {}\n", net.log_constant());
+  out += fmt::format("c log_constant {}\n", format_weight(net.log_constant()));
   for (std::size_t a = 0; a < net.num_atoms(); ++a) {
     out += fmt::format("c {} {}\n", a + 1, atom_name(model, net, make_id<AtomId>(a)));
   }

@@ -33,7 +33,8 @@ class DumpError : public std::runtime_error {
 ///   blocks B
 ///   <id> exactly-one|at-most-one: <atom> <atom> ...
 ///   components K, largest M atoms
-/// Sources are `formula <index>` or `soft-evidence`.
+/// Sources are `formula <n>` (1-based: Model::formulas[n-1]) or `soft-evidence`; weights and
+/// log_constant with 15 significant digits (engine::format_weight).
 std::string dump_text(const Model& model, const GroundNetwork& net);
 
 /// WCNF (`p wcnf nvars nclauses top`): variable i+1 is atom i; hard features and mutex blocks

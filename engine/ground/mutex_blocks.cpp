@@ -145,14 +145,14 @@ bool fix_mutex_blocks(GroundRun& run) {
           break;
         }
       }
-      auto& d = run.diags.error(
-          info.decl, "mutex block " + block_text(run, p, arg, first) +
-                         " has no true atom: " + info.name +
-                         " is closed-world (atoms not in the evidence are false), but exactly "
-                         "one atom of each block must be true");
-      d.notes.push_back({SourceLoc{}, std::to_string(shape.num_blocks() - covered.size()) + " of " +
-                                          std::to_string(shape.num_blocks()) +
-                                          " blocks have no true or unknown atom in the evidence"});
+      run.diags.error(info.decl,
+                      "mutex block " + block_text(run, p, arg, first) +
+                          " has no true atom: " + info.name +
+                          " is closed-world (atoms not in the evidence are false), but exactly "
+                          "one atom of each block must be true (" +
+                          std::to_string(shape.num_blocks() - covered.size()) + " of " +
+                          std::to_string(shape.num_blocks()) +
+                          " blocks have no true or unknown atom in the evidence)");
       ok = false;
     }
   }
