@@ -150,6 +150,8 @@ std::size_t ident_tail(std::string_view s, std::size_t k, std::size_t end) {
 
 std::string blank_comments(std::string_view text, std::vector<ScanError>& errors) {
   std::string out(text);
+  // A UTF-8 byte order mark is not part of the first token.
+  if (out.compare(0, 3, "\xEF\xBB\xBF") == 0) out.replace(0, 3, "   ");
   bool quoted = false;
   std::size_t i = 0;
   while (i < out.size()) {

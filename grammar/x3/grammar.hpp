@@ -48,6 +48,10 @@ struct ParseContext {
   /// the SourceManager.
   std::vector<std::size_t> lines;
   mutable std::size_t hint = 0;  ///< index into lines of the last lookup (positions mostly grow)
+  /// Current nesting of formulas/terms/weights (guards the recursive descent's stack).
+  mutable int depth = 0;
+  /// Deepest nesting accepted; deeper input gets an error instead of a stack overflow.
+  static constexpr int kMaxDepth = 200;
 
   [[nodiscard]] SourceLoc loc(const char* p) const {
     auto off = static_cast<std::size_t>(p - base);

@@ -47,6 +47,39 @@ struct position_parser : x3::parser<position_parser> {
 };
 inline position_parser const pos{};
 
+/// `nest[p]`: counts the nesting of p in ParseContext::depth and reports input nested deeper
+/// than ParseContext::kMaxDepth (parentheses, negations, quantifiers, function terms, weight
+/// operators) as a located error, instead of overflowing the stack.
+template <typename Subject>
+struct nest_directive : x3::unary_parser<Subject, nest_directive<Subject>> {
+  using base = x3::unary_parser<Subject, nest_directive<Subject>>;
+  static bool const is_pass_through_unary = true;
+  constexpr explicit nest_directive(Subject const& subject) : base(subject) {}
+  template <typename It, typename Ctx, typename RCtx, typename Attr>
+  bool parse(It& first, It const& last, Ctx const& ctx, RCtx& rctx, Attr& attr) const {
+    const ParseContext& pc = x3::get<parse_context_tag>(ctx).get();
+    if (pc.depth >= ParseContext::kMaxDepth) {
+      throw SyntaxError(first, "nested more than " + std::to_string(ParseContext::kMaxDepth) +
+                                   " levels deep; not supported");
+    }
+    ++pc.depth;
+    struct Leave {
+      const ParseContext& pc;
+      ~Leave() { --pc.depth; }
+    } leave{pc};
+    return this->subject.parse(first, last, ctx, rctx, attr);
+  }
+};
+struct nest_gen {
+  template <typename Subject>
+  constexpr nest_directive<typename x3::extension::as_parser<Subject>::value_type> operator[](
+      Subject const& subject) const {
+    return nest_directive<typename x3::extension::as_parser<Subject>::value_type>(
+        x3::as_parser(subject));
+  }
+};
+inline nest_gen const nest{};
+
 /// Numbers in weights: signs and exponents, a leading dot (`.5`), no trailing dot (`2.` would
 /// eat the hard-formula period) and no `nan`/`inf` (they would eat predicate names).
 struct weight_real_policies : x3::real_policies<double> {
@@ -234,7 +267,7 @@ auto const set_term = [](auto& ctx) {
   t.loc = pctx(ctx).loc(at_c<0>(a));
   _val(ctx) = std::move(t);
 };
-auto const term_def = (pos >> x3::matches['+'] >> x3::matches['?'] >> term_body)[set_term];
+auto const term_def = nest[(pos >> x3::matches['+'] >> x3::matches['?'] >> term_body)[set_term]];
 
 /// Constants in domains and evidence: identifiers of any case, numbers, quoted strings.
 auto const set_ident_const = [](auto& ctx) {
@@ -333,7 +366,7 @@ auto const bare_name_def = (pos >> ident >> !x3::lit('(') >> !eq_sym)[reject_bar
 
 // Atoms before equalities, so that an atom's arguments are parsed once; an atom followed by an
 // equality sign is a function term on the left of an equality (`f(x) = y`) and backtracks.
-auto const unary_def = negation | quantified | paren | atom | equality | bare_name;
+auto const unary_def = nest[negation | quantified | paren | atom | equality | bare_name];
 
 auto const set_chain_step = [](auto& ctx) {
   auto& a = _attr(ctx);
@@ -407,10 +440,10 @@ auto const set_call = [](auto& ctx) {
 };
 auto const pass_expr = [](auto& ctx) { _val(ctx) = std::move(_attr(ctx)); };
 auto const factor_def =
-    (pos >> weight_number)[set_number_expr] | (pos >> '-' >> factor)[set_neg] |
-    ('+' >> factor)[pass_expr] |
-    (pos >> x3::lexeme[function_sym >> !id_char] >> '(' >> (expr % ',') >> ')')[set_call] |
-    ('(' >> expr >> ')')[pass_expr];
+    nest[(pos >> weight_number)[set_number_expr] | (pos >> '-' >> factor)[set_neg] |
+         ('+' >> factor)[pass_expr] |
+         (pos >> x3::lexeme[function_sym >> !id_char] >> '(' >> (expr % ',') >> ')')[set_call] |
+         ('(' >> expr >> ')')[pass_expr]];
 
 auto const set_expr_step = [](auto& ctx) {
   auto& a = _attr(ctx);

@@ -161,6 +161,22 @@ TEST(MlnErrors, RenderedWithSnippetAndCaret) {
             "           ^\n");
 }
 
+TEST(MlnErrors, DeepNestingIsAnErrorNotACrash) {
+  // The recursive descent is bounded: 100,000 '(' or '!' give one located error.
+  const std::string parens = "p(t)\n1 " + std::string(100000, '(') + "p(x)\n";
+  EXPECT_EQ(errors_of(parens),
+            "test.mln:2:203: error: nested more than 200 levels deep; not supported\n");
+  const std::string nots = "p(t)\n1 " + std::string(100000, '!') + "p(x)\n";
+  EXPECT_EQ(errors_of(nots),
+            "test.mln:2:203: error: nested more than 200 levels deep; not supported\n");
+  std::string terms = "p(t)\n1 p(";
+  for (int i = 0; i < 1000; ++i) terms += "f(";
+  EXPECT_NE(errors_of(terms + "x)\n").find("nested more than 200 levels deep"), std::string::npos);
+  // 150 levels are fine.
+  auto ok = parse_mln("p(t)\n1 " + std::string(150, '(') + "p(x)" + std::string(150, ')') + "\n");
+  EXPECT_FALSE(ok.diags.has_errors()) << ok.rendered;
+}
+
 TEST(MlnErrors, ErrorCapIsHonoured) {
   std::string text = "p(t)\n";
   for (int i = 0; i < 10; ++i) text += "1 p(x) %\n";
