@@ -1,14 +1,15 @@
 // Grounding public models with known ground networks or counts (corpus/*/REFERENCE.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include "engine/ground/grounder.hpp"
+#include "engine/model/normal_form.hpp"
 #include "ground_test_util.hpp"
 
 namespace ksmc::engine {
@@ -26,8 +27,8 @@ const std::string kCorpus = std::string(KSMC_SHARED_DIR) + "/corpus/";
 /// of the (true) evidence atoms or NOEVIDENCE; line 3 the number of formulas and their weights;
 /// then per formula the number of groundings and one line per grounding with 1-based signed
 /// atom indices (groundtruth9xx.txt, a disabled test upstream, has another format: 0-based
-/// indices, no counts; it is not used). Returns log Z over the non-evidence atoms and the number of groundings that
-/// the evidence does not satisfy.
+/// indices, no counts; it is not used). Returns log Z over the non-evidence atoms and the number of
+/// groundings that the evidence does not satisfy.
 struct Reference {
   std::size_t atoms = 0, evidence = 0, open_groundings = 0;
   double log_z = 0;
@@ -122,6 +123,55 @@ TEST_P(LiftedAutotest, MatchesAlchemyGroundNetwork) {
 
 INSTANTIATE_TEST_SUITE_P(Alchemy2, LiftedAutotest,
                          ::testing::Values("1", "2", "3", "4", "5", "6", "7", "8", "9"));
+
+/// Marginals of the network's atoms by enumeration (no blocks, no hard features needed here).
+std::vector<double> marginals(const GroundNetwork& net) {
+  const std::size_t n = net.num_atoms();
+  std::vector<double> p(n, 0);
+  double z = 0;
+  for (std::uint64_t s = 0; s < (std::uint64_t{1} << n); ++s) {
+    double w = 0;
+    for (std::size_t f = 0; f < net.num_features(); ++f) {
+      const GroundFeature& feat = net.feature(f);
+      bool sat = true;
+      for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) {
+        bool any = false;
+        for (Literal l : net.clause(c)) any = any || l.holds(((s >> index(l.atom())) & 1) != 0);
+        sat = sat && any;
+      }
+      if (sat) w += feat.weight;
+    }
+    z += std::exp(w);
+    for (std::size_t a = 0; a < n; ++a) {
+      if ((s >> a) & 1) p[a] += std::exp(w);
+    }
+  }
+  for (double& x : p) x /= z;
+  return p;
+}
+
+TEST(GrounderCorpus, SmokingCwinsorExactMarginalsBothSemantics) {
+  // corpus/alchemy/REFERENCE.md: exact enumeration gives Smokes(Chris), Smokes(Daniel) =
+  // 0.832018 / 0.720472 with formula-level weights and 0.689974 / 0.572181 with Alchemy's
+  // clause-level split (Alchemy's MC-SAT: 0.69518 / 0.576742).
+  const std::string dir = kCorpus + "alchemy/smoking_cwinsor/";
+  auto m = load_files(dir + "smoking.mln", dir + "smoking-train.db");
+  ASSERT_TRUE(m->ok) << m->errors;
+  auto q = query(*m, "Smokes");
+  const Model split = split_weights_over_clauses(m->model());
+  const std::vector<std::pair<const Model*, std::vector<double>>> cases = {
+      {&m->model(), {0.832018, 0.720472}}, {&split, {0.689974, 0.572181}}};
+  for (const auto& [model, want] : cases) {
+    grammar::Diagnostics diags;
+    auto net = ground(*model, m->db(), q, {}, diags);
+    ASSERT_TRUE(net);
+    ASSERT_EQ(net->num_atoms(), 2u);
+    EXPECT_EQ(atom_name(*model, *net, make_id<AtomId>(0)), "Smokes(Chris)");
+    const auto p = marginals(*net);
+    EXPECT_NEAR(p[0], want[0], 1e-6);
+    EXPECT_NEAR(p[1], want[1], 1e-6);
+  }
+}
 
 TEST(GrounderCorpus, TuffySmokeCounts) {
   const std::string dir = kCorpus + "tuffy/smoke/";

@@ -249,6 +249,46 @@ TEST(Grounder, AtomNameUsesModelNames) {
   EXPECT_EQ(atom_name(m->model(), *g.net, make_id<AtomId>(0)), "Friends(A,A)");
 }
 
+TEST(Grounder, FormulaWithManyClausesIsEnumeratedOverDomains) {
+  // 2^6 = 64 CNF clauses: past the analysis bound the bindings run over the domains (no joins);
+  // grounding and simplification are the same.
+  auto m = load_text(R"(
+t = {K, L}
+P(t)
+Q(t)
+R(t)
+S(t)
+U(t)
+V(t)
+0.8 (P(x) ^ Q(x)) v (R(x) ^ S(x)) v (U(x) ^ V(x)) v (P(x) ^ S(x)) v (Q(x) ^ U(x)) v (R(x) ^ V(x))
+-0.3 (P(x) ^ Q(x)) v (R(x) ^ S(x)) v (U(x) ^ V(x)) v (P(x) ^ S(x)) v (Q(x) ^ U(x)) v (R(x) ^ V(x))
+)",
+                     "P(K)\nQ(L)\n");
+  ASSERT_TRUE(m->ok) << m->errors;
+  auto q = query(*m, "R,S,U,V");
+  auto g = ground_text(*m, q);
+  ASSERT_TRUE(g.net) << g.errors;
+  EXPECT_EQ(g.net->stats().considered_per_formula[0], 2u);
+  EXPECT_EQ(g.net->stats().features_per_formula[0], 2u);
+  EXPECT_NEAR(network_log_sum(*g.net), brute_force_log_sum(m->model(), m->db(), q, {}), 1e-9);
+}
+
+TEST(Grounder, OneGrounderManyDatabases) {
+  auto m = load_text(kSmokers, kSmokersDb);
+  ASSERT_TRUE(m->ok) << m->errors;
+  auto q = query(*m, "Cancer");
+  Grounder grounder(m->model());
+  Database other = m->db();
+  other.atoms.pop_back();  // without Smokes(A)
+  const std::vector<const Database*> dbs = {&m->db(), &other, &m->db()};
+  for (const Database* db : dbs) {
+    grammar::Diagnostics diags;
+    auto net = grounder.ground(*db, q, {}, diags);
+    ASSERT_TRUE(net);
+    EXPECT_NEAR(network_log_sum(*net), brute_force_log_sum(m->model(), *db, q, {}), 1e-9);
+  }
+}
+
 TEST(Grounder, OptionsValidate) {
   GroundOptions opt;
   EXPECT_EQ(opt.validate(), "");
