@@ -1,6 +1,10 @@
 // `ksmc check MODEL.mln [-e EVIDENCE.db ...] [--print] [--cnf]`: parse, build and check the
 // model; print a summary, the normalized model, or every formula's clauses.
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -99,7 +103,24 @@ std::string clauses_text(const grammar::SourceManager& sources, const engine::Mo
   return out;
 }
 
+/// The first of the given files that cannot be opened for reading, with the reason.
+std::optional<std::string> unreadable(const CheckArgs& args) {
+  std::vector<std::string> paths{args.model};
+  paths.insert(paths.end(), args.evidence.begin(), args.evidence.end());
+  for (const std::string& p : paths) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(p, ec)) return p + ": is a directory";
+    std::ifstream in(p);
+    if (!in) return p + ": " + std::strerror(errno);
+  }
+  return std::nullopt;
+}
+
 int run_check(const CheckArgs& args) {
+  if (auto bad = unreadable(args)) {
+    std::cerr << "ksmc check: error: cannot read " << *bad << '\n';
+    return kBadInput;
+  }
   grammar::SourceManager sources;
   grammar::Diagnostics diags(args.warnings.options());
   LoadRequest request;
@@ -111,7 +132,7 @@ int run_check(const CheckArgs& args) {
   auto loaded = load_model(request, sources, diags);
   print_diagnostics(diags, sources);
   if (!loaded || diags.has_errors()) {
-    if (!diags.has_errors()) std::cerr << "ksmc check: cannot read " << args.model << '\n';
+    if (!diags.has_errors()) std::cerr << "ksmc check: error: cannot read the input files\n";
     return kBadInput;
   }
   std::string out;
