@@ -6,3 +6,4 @@ target_link_libraries(ksmc_ground_test_util PUBLIC ksmc_ground ksmc_model ksmc::
 ksmc_add_test(grounder_test SOURCES grounder_test.cpp LIBS ksmc_ground_test_util)
 ksmc_add_test(grounder_evidence_test SOURCES grounder_evidence_test.cpp LIBS ksmc_ground_test_util)
 ksmc_add_test(grounder_corpus_test SOURCES grounder_corpus_test.cpp LIBS ksmc_ground_test_util)
+ksmc_add_test(ground_network_test SOURCES ground_network_test.cpp LIBS ksmc_ground)
