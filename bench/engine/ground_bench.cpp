@@ -52,12 +52,16 @@ std::unique_ptr<Loaded> load(const std::string& mln, const std::string& db,
   return finish(std::move(l), std::move(m), std::move(d), query, diags);
 }
 
-void run(benchmark::State& state, const Loaded& l, const engine::GroundOptions& options) {
+/// Grounds l once per iteration, through one Grounder (per-model work done once) or, with
+/// fresh_grounder, through the free function engine::ground (which prepares the model each call).
+void run(benchmark::State& state, const Loaded& l, const engine::GroundOptions& options,
+         bool fresh_grounder = false) {
   engine::Grounder grounder(l.built.model);
   std::size_t clauses = 0, atoms = 0;
   for (auto _ : state) {
     grammar::Diagnostics diags;
-    auto net = grounder.ground(l.db, l.query, options, diags);
+    auto net = fresh_grounder ? engine::ground(l.built.model, l.db, l.query, options, diags)
+                              : grounder.ground(l.db, l.query, options, diags);
     if (!net) {
       state.SkipWithError(diags.render(l.sources).c_str());
       return;
@@ -109,7 +113,7 @@ BENCHMARK_CAPTURE(corpus, smokers_trans_60, "synthetic-smokers/smoking-bench-tra
 
 /// rules/tabletop.mln with a 7-object scene and the table: a stack of three, a pair side by
 /// side, one object hovering, one intersecting another.
-void tabletop_scene(benchmark::State& state) {
+void tabletop_scene(benchmark::State& state, bool fresh_grounder) {
   static std::unique_ptr<Loaded> l;
   if (!l) {
     l = std::make_unique<Loaded>();
@@ -127,9 +131,10 @@ void tabletop_scene(benchmark::State& state) {
     l = finish(std::move(l), std::move(m), std::move(d), "supportive,supported,hidden,false",
                diags);
   }
-  run(state, *l, engine::GroundOptions{});
+  run(state, *l, engine::GroundOptions{}, fresh_grounder);
 }
-BENCHMARK(tabletop_scene)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(tabletop_scene, grounder, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(tabletop_scene, free_function, true)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
