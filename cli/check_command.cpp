@@ -26,6 +26,7 @@ struct CheckArgs {
   bool cnf = false;
   std::string dialect = "alchemy";
   bool closed_domains = false;
+  std::string weight_split = "formula";
   WarningFlags warnings;
 };
 
@@ -137,6 +138,9 @@ int run_check(const CheckArgs& args) {
   }
   std::string out;
   try {
+    if (args.weight_split == "clauses") {
+      loaded->built.model = engine::split_weights_over_clauses(loaded->built.model);
+    }
     if (args.print) out += engine::print_model(loaded->built.model);
     if (args.cnf) out += clauses_text(sources, loaded->built.model);
   } catch (const std::length_error& e) {
@@ -165,6 +169,11 @@ void add_check_command(CLI::App& app, Runner& run) {
       ->capture_default_str();
   cmd->add_flag("--closed-domains", args->closed_domains,
                 "Constants outside a declared domain are errors (default: they extend it)");
+  cmd->add_option("--weight-split", args->weight_split,
+                  "formula: the model as written (default); clauses: Alchemy's semantics, each "
+                  "formula replaced by its CNF clauses with the weight divided among them")
+      ->check(CLI::IsMember({"formula", "clauses"}))
+      ->capture_default_str();
   add_warning_flags(*cmd, args->warnings);
   cmd->callback([&run, args] { run = [args] { return run_check(*args); }; });
 }
