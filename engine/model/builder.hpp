@@ -25,6 +25,20 @@ struct BuiltModel {
 };
 
 /// Checks and builds. Returns nullopt when any error was reported (all errors are in `diags`).
+///
+/// Decisions (see tests/engine/model/): declarations are read first, so a formula may use a
+/// predicate declared after it; a repeated declaration with the same signature is a warning
+/// (`duplicate-declaration`), a different one an error with a note at the first. Domains grow
+/// from constants in formulas and evidence (Alchemy); a constant may belong to several types,
+/// with a warning (`constant-types`) the first time. A variable's type is that of its argument
+/// positions, passed through `=`; a free variable used once in a formula of two or more literals
+/// is a warning (`single-variable`), a predicate used nowhere too (`unused-predicate`). Weight
+/// `log(0)`/`logx(0)` = -inf stores the negation as hard, +inf the formula as hard. `+` and `*`
+/// expand after all evidence is read. Evidence: soft probability 0 or 1 is hard false/true
+/// evidence; a lower-case unquoted name is an error (it would be a variable); two true atoms in
+/// one `!`/`?` block are an error; a predicate that occurs in a database only with `!` atoms is
+/// listed in Database::declared_closed. Not supported yet (located errors): Alchemy functions,
+/// pracmln `?x` variables.
 std::optional<BuiltModel> build_model(const grammar::ast::MlnFile& mln,
                                       const std::vector<grammar::ast::DbFile>& evidence,
                                       grammar::Diagnostics& diags,
