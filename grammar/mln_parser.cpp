@@ -142,6 +142,7 @@ void parse_statement(MlnState& st, const ParseContext& pc, const std::string& te
   }
   s.predicate = {};
   if (detail::parse_formula_decl(pc, first, last, s.formula)) {
+    s.formula.loc = pc.loc(first);  // the statement's first token (`@` of a Tuffy weight)
     s.kind = ast::Statement::Kind::Formula;
     st.out.statements.push_back(std::move(s));
     return;

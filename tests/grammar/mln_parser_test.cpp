@@ -200,6 +200,9 @@ TEST(MlnParser, Weights) {
   EXPECT_DOUBLE_EQ(decl_at(r, 9).weight.value, 5);
   EXPECT_FALSE(decl_at(r, 10).has_weight);
   EXPECT_EQ(decl_at(r, 0).loc, (SourceLoc{0, 2, 1}));
+  EXPECT_EQ(decl_at(r, 9).loc, (SourceLoc{0, 11, 1}));
+  EXPECT_EQ(decl_at(r, 9).weight.loc, (SourceLoc{0, 11, 2}));
+  EXPECT_EQ(decl_at(r, 10).loc, (SourceLoc{0, 12, 1}));
 }
 
 TEST(MlnParser, ParenthesizedFormulaIsNotAWeight) {
@@ -270,6 +273,20 @@ TEST_F(IncludeTest, MissingFileAndCycle) {
                 (dir_ / "nope.mln").string() + "')\n" + b + ":1:1: error: include cycle: '" + a +
                 "' is already being read\n");
   EXPECT_EQ(f->statements.size(), 2u);
+}
+
+TEST_F(IncludeTest, DepthBound) {
+  write("a.mln", "#include \"b.mln\"\n");
+  write("b.mln", "#include \"c.mln\"\n");
+  write("c.mln", "p(t)\n");
+  SourceManager sm;
+  Diagnostics d;
+  ParseOptions options;
+  options.max_include_depth = 1;
+  auto f = parse_mln_file((dir_ / "a.mln").string(), sm, d, options);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(message_lines(d.render(sm)),
+            (dir_ / "b.mln").string() + ":1:1: error: includes nested deeper than 1 levels\n");
 }
 
 TEST(MlnParser, UnreadableFileGivesNullopt) {
