@@ -1,20 +1,211 @@
-// SCAFFOLD: replaced by the scene analyze command.
+// `ksmc scene analyze SCENE.json -r RULES.mln`: knowledge-supervised DDMCMC over the poses, then
+// the scene graph with the query marginals (paper, "Data Driven MCMC" and result figures).
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/evidence_flags.hpp"
+#include "engine/infer/inference.hpp"
+#include "scene/analyze.hpp"
+#include "scene/graph_render.hpp"
+#include "scene/io.hpp"
+#include "scene/overlay.hpp"
+#include "scene/report.hpp"
+#include "scene/rules.hpp"
 
 namespace ksmc::cli {
+namespace {
+
+struct AnalyzeFlags {
+  std::string scene_path;
+  std::string rules_path;
+  scene::AnalyzeOptions options;
+  std::string moves = "object";
+  std::string method = "auto";
+  std::uint32_t samples = 0;  // 0 = the method's default
+  bool no_pnp = false;
+  std::string report_path, graph_path, overlay_path;
+  WarningFlags warnings;
+};
+
+std::string extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  return ext.empty() ? ext : ext.substr(1);
+}
+
+/// Checks flag values that CLI11 cannot; returns an error message or empty.
+std::string check_flags(AnalyzeFlags& f) {
+  if (f.moves == "object")
+    f.options.ddmcmc.moves = scene::MoveMode::PerObject;
+  else if (f.moves == "joint")
+    f.options.ddmcmc.moves = scene::MoveMode::Joint;
+  else
+    return "--moves: expected 'object' or 'joint', got '" + f.moves + "'";
+  auto method = scene::parse_query_method(f.method);
+  if (!method) return "--method: expected auto, exact, mcsat or gibbs, got '" + f.method + "'";
+  f.options.marginals.method = *method;
+  f.options.ddmcmc.pnp_candidate = !f.no_pnp;
+  if (f.samples > 0) {
+    f.options.marginals.mcsat.sampler.samples = f.samples;
+    f.options.marginals.gibbs.sampler.samples = f.samples;
+  }
+  f.options.marginals.mcsat.sampler.seed = f.options.ddmcmc.seed;
+  f.options.marginals.gibbs.sampler.seed = f.options.ddmcmc.seed;
+  f.options.marginals.mcsat.sampler.cancel = interrupt_flag();
+  f.options.marginals.gibbs.sampler.cancel = interrupt_flag();
+  if (!f.graph_path.empty()) {
+    const std::string ext = extension(f.graph_path);
+    if (ext != "dot" && ext != "svg" && ext != "png")
+      return "--graph " + f.graph_path + ": the file must end in .dot, .svg or .png";
+  }
+  if (!f.overlay_path.empty() && extension(f.overlay_path) != "png")
+    return "--overlay " + f.overlay_path + ": the file must end in .png";
+  if (auto e = f.options.validate(); !e.empty()) return "invalid option: " + e;
+  return {};
+}
+
+std::string chain_summary(const scene::Scene& sc, const scene::SceneAnalysis& a,
+                          const scene::AnalyzeOptions& o) {
+  const auto& c = a.chain;
+  std::string out = fmt::format(
+      "ddmcmc: {} iterations ({} moves), {} candidates, seed {}: accepted {} ({:.1f}%)\n",
+      c.steps.size(), o.ddmcmc.moves == scene::MoveMode::PerObject ? "per-object" : "joint",
+      o.ddmcmc.candidates, o.ddmcmc.seed, c.accepted, 100.0 * c.acceptance_rate());
+  auto value = [](double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v) : "-inf"; };
+  out += fmt::format("  log likelihood {} -> {}, log prior {} -> {}",
+                     value(c.initial.log_likelihood), value(c.best.log_likelihood),
+                     value(c.initial.log_prior), value(c.best.log_prior));
+  out += c.best_iteration < 0 ? std::string(" (the measured poses are best)\n")
+                              : fmt::format(" (best at iteration {})\n", c.best_iteration);
+  if (!c.initial.violation.empty())
+    out += "  the measured poses break a hard rule: " + c.initial.violation + "\n";
+  if (auto changes = scene::evidence_changes(sc, c.initial.evidence, c.best.evidence);
+      !changes.empty())
+    out +=
+        fmt::format("  scene graph of the measured poses changed: {}\n", fmt::join(changes, " "));
+  if (a.prior_stats.eliminations > 0)
+    out += fmt::format(
+        "  prior: {} scene graphs had a component above the enumeration bound and were summed "
+        "by variable elimination (exact)\n",
+        a.prior_stats.eliminations);
+  out += "marginals: " + a.marginals.method;
+  if (a.marginals.samples > 0) out += fmt::format(", {} samples", a.marginals.samples);
+  if (!a.marginals.converged) out += ", NOT converged";
+  out += "\n";
+  if (!a.marginals.message.empty()) out += "  note: " + a.marginals.message + "\n";
+  return out;
+}
+
+int write_outputs(const AnalyzeFlags& f, const scene::Scene& sc, const scene::SceneAnalysis& a) {
+  if (!f.report_path.empty()) {
+    auto err = write_file_atomically(f.report_path,
+                                     scene::analysis_report_json(sc, a, f.options, f.rules_path));
+    if (!err.empty()) {
+      std::cerr << "ksmc scene analyze: " << err << "\n";
+      return kBadInput;
+    }
+  }
+  try {
+    if (!f.graph_path.empty()) {
+      const std::string dot = scene::scene_graph_dot(a.graph);
+      const std::string ext = extension(f.graph_path);
+      if (ext == "dot") {
+        auto err = write_file_atomically(f.graph_path, dot);
+        if (!err.empty()) throw scene::RenderError(err);
+      } else {
+        scene::render_dot(dot, f.graph_path, ext);
+      }
+    }
+    if (!f.overlay_path.empty())
+      scene::write_overlay(sc, a.chain.best.poses, a.graph, f.overlay_path);
+  } catch (const scene::RenderError& e) {
+    std::cerr << "ksmc scene analyze: " << e.what() << "\n";
+    return kBadInput;
+  }
+  return kOk;
+}
+
+int run_analyze(AnalyzeFlags& f) {
+  if (auto e = check_flags(f); !e.empty()) {
+    std::cerr << "ksmc scene analyze: " << e << "\n";
+    return kBadInput;
+  }
+  scene::Scene sc;
+  try {
+    sc = scene::load_scene(f.scene_path);
+  } catch (const scene::SceneError& e) {
+    std::cerr << e.what() << "\n";
+    return kBadInput;
+  }
+  grammar::SourceManager sources;
+  grammar::Diagnostics diags(f.warnings.options());
+  auto model = scene::load_scene_rules(f.rules_path, sc, sources, diags);
+  print_diagnostics(diags, sources);
+  if (!model || diags.has_errors()) return kBadInput;
+
+  scene::SceneAnalysis a;
+  try {
+    a = scene::analyze_scene(sc, *model, f.options);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << f.scene_path << ": error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const scene::PriorError& e) {
+    std::cerr << "ksmc scene analyze: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const engine::InferenceError& e) {
+    std::cerr << "ksmc scene analyze: inference failed: " << e.what() << "\n";
+    return kBadInput;
+  }
+  std::cout << fmt::format("scene {} ({} objects), rules {}\n", f.scene_path, sc.objects.size(),
+                           f.rules_path)
+            << chain_summary(sc, a, f.options) << scene::format_scene_graph(a.graph) << std::flush;
+  return write_outputs(f, sc, a);
+}
+
+}  // namespace
 
 void add_scene_analyze_command(CLI::App& scene, Runner& run) {
-  auto* cmd = scene.add_subcommand("analyze", "(not implemented yet)");
-  cmd->allow_extras();
-  cmd->callback([&run] {
-    run = [] {
-      std::cerr << "ksmc scene analyze: not implemented yet\n";
-      return kBadInput;
-    };
-  });
+  auto flags = std::make_shared<AnalyzeFlags>();
+  auto* cmd = scene.add_subcommand(
+      "analyze",
+      "DDMCMC over the object poses with the rules as prior; scene graph and the "
+      "false/hidden marginals");
+  auto& o = flags->options;
+  cmd->add_option("scene", flags->scene_path, "Scene file (*.scene.json)")->required();
+  cmd->add_option("-r,--rules", flags->rules_path, "Rules file (.mln), e.g. rules/tabletop.mln")
+      ->required();
+  cmd->add_option("--iterations", o.ddmcmc.iterations, "MH iterations (one move each)")
+      ->capture_default_str();
+  cmd->add_option("--candidates", o.ddmcmc.candidates, "Gaussian candidates per iteration")
+      ->capture_default_str();
+  cmd->add_option("--noise-scale", o.ddmcmc.noise_scale, "Factor on every object's proposal_sigma")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.ddmcmc.seed, "Seed of the chain and of the samplers")
+      ->capture_default_str();
+  cmd->add_option("--moves", flags->moves, "object (one object per iteration) or joint")
+      ->capture_default_str();
+  cmd->add_flag("--no-pnp", flags->no_pnp,
+                "Gaussian noise candidates only (no PnP fit, Laplace or snap candidates)");
+  cmd->add_option("--method", flags->method,
+                  "Final marginals: auto (exact when small, else mcsat), exact, mcsat, gibbs")
+      ->capture_default_str();
+  cmd->add_option("--samples", flags->samples, "Samples for mcsat/gibbs (default 20000)");
+  cmd->add_option("--pose-prior-rot", o.likelihood.pose_prior_rot_rad,
+                  "Pose prior sigma for objects without keypoints, radians")
+      ->capture_default_str();
+  cmd->add_option("--pose-prior-trans", o.likelihood.pose_prior_trans_m,
+                  "Pose prior sigma for objects without keypoints, metres")
+      ->capture_default_str();
+  cmd->add_option("--report", flags->report_path, "Write a JSON report of the run");
+  cmd->add_option("--graph", flags->graph_path, "Write the scene graph (.dot, .svg or .png)");
+  cmd->add_option("--overlay", flags->overlay_path, "Draw the boxes into the camera view (.png)");
+  add_evidence_flags(*cmd, o.prior.evidence);
+  add_warning_flags(*cmd, flags->warnings);
+  cmd->callback([&run, flags] { run = [flags] { return run_analyze(*flags); }; });
 }
 
 }  // namespace ksmc::cli

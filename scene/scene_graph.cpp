@@ -95,6 +95,35 @@ SceneGraph build_scene_graph(const Scene& scene, const SceneEvidence& ev,
   return g;
 }
 
+std::vector<std::string> evidence_changes(const Scene& scene, const SceneEvidence& before,
+                                          const SceneEvidence& after) {
+  std::vector<std::string> out;
+  if (before.num_bodies != after.num_bodies) return {"(different numbers of bodies)"};
+  const std::size_t n = before.num_bodies;
+  auto name = [&](std::size_t b) {
+    return b == 0 ? scene.table.constant : scene.objects.at(b - 1).constant;
+  };
+  auto note = [&](bool was, bool is, const std::string& atom) {
+    if (was != is) out.push_back((is ? "+" : "-") + atom);
+  };
+  for (std::size_t b = 0; b < n; ++b) {
+    note(before.stable[b], after.stable[b], "stable(" + name(b) + ")");
+    note(before.hover[b], after.hover[b], "hover(" + name(b) + ")");
+  }
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) {
+      const std::string args = "(" + name(a) + "," + name(b) + ")";
+      if (a < b) {
+        note(before.at(before.contact, a, b), after.at(after.contact, a, b), "contact" + args);
+        note(before.at(before.intersect, a, b), after.at(after.intersect, a, b),
+             "intersect" + args);
+      }
+      if (a != b)
+        note(before.at(before.higher, a, b), after.at(after.higher, a, b), "higher" + args);
+    }
+  return out;
+}
+
 std::string format_scene_graph(const SceneGraph& g) {
   std::string out = "objects (decisions: > 0.6 yes, < 0.4 no, else undecided):\n";
   std::size_t width = 0;

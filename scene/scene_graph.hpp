@@ -53,6 +53,12 @@ struct SceneGraph {
 [[nodiscard]] SceneGraph build_scene_graph(const Scene& scene, const SceneEvidence& evidence,
                                            const SceneMarginals& marginals);
 
+/// The facts on which two scene graphs differ, as "+pred(args)" (true only in `after`) and
+/// "-pred(args)" (true only in `before`); symmetric relations once per pair.
+[[nodiscard]] std::vector<std::string> evidence_changes(const Scene& scene,
+                                                        const SceneEvidence& before,
+                                                        const SceneEvidence& after);
+
 /// The text form: one object a line in the paper's form `false(6)=0.917, hidden(6)=0.417` with
 /// the decision, then the edges.
 [[nodiscard]] std::string format_scene_graph(const SceneGraph& graph);

@@ -1,6 +1,7 @@
 # Scene benchmarks (Google Benchmark). One executable, bench_scene; append sources below.
 add_executable(bench_scene
   evidence_bench.cpp
+  ddmcmc_bench.cpp
 )
 ksmc_target_defaults(bench_scene)
 target_link_libraries(bench_scene PRIVATE ksmc::scene benchmark::benchmark benchmark::benchmark_main)

@@ -5,10 +5,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
 #include "scene/io.hpp"
+#include "scene/report.hpp"
 #include "synthetic_scene.hpp"
 
 namespace ksmc::scene {
@@ -107,6 +109,24 @@ TEST(Analyze, Fig1WithPoseNoise) {
   // The noise breaks the scene graph; the chain repairs most of it (measured: 2 facts of 30).
   EXPECT_GT(broken_before, 10);
   EXPECT_LT(broken_after, broken_before / 4);
+}
+
+TEST(Analyze, ReportJson) {
+  const auto f = fig1();
+  AnalyzeOptions o;
+  o.ddmcmc.iterations = 12;
+  const SceneAnalysis a = analyze_scene(f.scene, f.model, o);
+  const auto j = nlohmann::json::parse(analysis_report_json(f.scene, a, o, "rules.mln"));
+  EXPECT_EQ(j["format"], "ksmc-scene-analysis");
+  EXPECT_EQ(j["iterations"].size(), 12u);
+  EXPECT_EQ(j["options"]["iterations"], 12);
+  EXPECT_DOUBLE_EQ(j["acceptance_rate"].get<double>(), a.chain.acceptance_rate());
+  EXPECT_EQ(j["before"]["poses_table_frame"].size(), 6u);
+  EXPECT_EQ(j["after"]["evidence"]["hover"], nlohmann::json::array({"5"}));
+  EXPECT_NEAR(j["marginals"]["bodies"]["6"]["false"].get<double>(),
+              a.marginals.get(body_of(f.scene, "6"), "false"), 1e-12);
+  EXPECT_TRUE(j["timings_s"]["total"].is_number());
+  EXPECT_EQ(j["iterations"][0]["object"], f.scene.objects[0].constant);
 }
 
 TEST(Analyze, SceneWithoutKeypointsStillRuns) {
