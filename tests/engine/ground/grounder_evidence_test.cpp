@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "engine/ground/grounder.hpp"
 #include "ground_test_util.hpp"
@@ -177,6 +178,81 @@ TEST(GrounderEvidence, ConflictingEvidenceIsLocated) {
   EXPECT_NE(g.errors.find("test.db:2:1: error: conflicting evidence for Smokes(Anna)"),
             std::string::npos)
       << g.errors;
+}
+
+}  // namespace
+}  // namespace ksmc::engine
+
+namespace ksmc::engine {
+namespace {
+
+// Random evidence on a small model with every feature at once (hard formulas, negative
+// weights, EXIST, <=>, a mutex block, `?` and soft evidence): the network's log_constant + log Z
+// equals the brute-force sum over all worlds, or grounding fails exactly when no world is
+// possible.
+TEST(GrounderRandomEvidence, IdentityHoldsOrNoWorldIsPossible) {
+  const char* mln = R"(
+t = {A, B}
+s = {S1, S2}
+P(t)
+Q(t, t)
+M(t, s!)
+R(t)
+P(x) => EXIST y Q(x, y).
+-0.8 Q(x, y) ^ P(y)
+1.3 M(x, S1) <=> R(x)
+0.6 R(x) v !P(x) v Q(x, x)
+-1.1 EXIST x (R(x) ^ M(x, S2))
+)";
+  std::mt19937 rng(12345);
+  const std::vector<std::string> atoms = {"P(A)",    "P(B)",    "Q(A,A)",  "Q(A,B)",
+                                          "Q(B,A)",  "Q(B,B)",  "M(A,S1)", "M(A,S2)",
+                                          "M(B,S1)", "M(B,S2)", "R(A)",    "R(B)"};
+  int grounded = 0, impossible = 0;
+  for (int round = 0; round < 300; ++round) {
+    std::string db;
+    for (const std::string& a : atoms) {
+      switch (rng() % 7) {
+        case 0:
+          db += a + "\n";
+          break;
+        case 1:
+          db += "!" + a + "\n";
+          break;
+        case 2:
+          db += "?" + a + "\n";
+          break;
+        case 3:
+          db += "0.3 " + a + "\n";
+          break;
+        default:
+          break;  // not in the evidence
+      }
+    }
+    auto m = load_text(mln, db);
+    if (!m->ok) continue;  // e.g. two true atoms in one block: rejected by the model builder
+    std::vector<std::string> qs = {"R", "P", "Q(A,y)", "M"};
+    auto q = query(*m, qs[rng() % qs.size()]);
+    GroundOptions opt;
+    opt.include_unconstrained_query_atoms = (rng() % 2) == 0;
+    auto g = ground_text(*m, q, opt);
+    const double brute = brute_force_log_sum(m->model(), m->db(), q, opt);
+    SCOPED_TRACE(db);
+    if (!g.net) {
+      ++impossible;
+      EXPECT_TRUE(std::isinf(brute) && brute < 0) << g.errors;
+      continue;
+    }
+    ++grounded;
+    const double net = network_log_sum(*g.net);
+    if (std::isinf(brute)) {
+      EXPECT_TRUE(std::isinf(net) && net < 0);
+    } else {
+      EXPECT_NEAR(net, brute, 1e-9);
+    }
+  }
+  EXPECT_GT(grounded, 100);  // 171 of 300 rounds at this seed; 116 have no possible world
+  EXPECT_GT(impossible, 0);
 }
 
 }  // namespace
