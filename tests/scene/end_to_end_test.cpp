@@ -8,6 +8,7 @@
 
 #include "engine/ground/grounder.hpp"
 #include "engine/infer/inference.hpp"
+#include "grammar/parse.hpp"
 #include "scene/evidence.hpp"
 #include "scene/io.hpp"
 #include "scene/rules.hpp"
@@ -17,8 +18,45 @@ namespace {
 
 const std::string kRoot = KSMC_SOURCE_DIR;
 
-std::map<std::string, double> query_marginals(const std::string& scene_file,
-                                              const std::string& rules_file) {
+using Marginals = std::map<std::string, double>;
+
+// Grounds with the query hidden, false and solves exactly; marginals by atom name.
+Marginals solve(const engine::Model& model, const engine::Database& db,
+                grammar::Diagnostics& diags) {
+  std::vector<engine::QueryPattern> query;
+  for (const char* name : {"hidden", "false"}) query.push_back({*model.find_predicate(name), {}});
+  auto net = engine::ground(model, db, query, {}, diags);
+  EXPECT_TRUE(net);
+  if (!net) return {};
+  const engine::InferenceResult r = engine::infer_exact(*net);
+  EXPECT_TRUE(r.converged);
+  Marginals out;
+  for (std::size_t a = 0; a < net->num_atoms(); ++a) {
+    const auto id = engine::make_id<engine::AtomId>(a);
+    if (net->is_query(id)) out[engine::atom_name(model, *net, id)] = r.marginals[a];
+  }
+  return out;
+}
+
+// The same through the .db text, as `ksmc scene evidence` then `ksmc infer` do.
+Marginals query_marginals_via_text(const std::string& scene_file, const std::string& rules_file) {
+  const Scene scene = load_scene(kRoot + "/examples/scenes/" + scene_file);
+  grammar::SourceManager sources;
+  grammar::Diagnostics diags;
+  auto mln = grammar::parse_mln_file(kRoot + "/rules/" + rules_file, sources, diags);
+  std::vector<std::string> all;
+  for (const auto& p : scene_predicate_registry()) all.push_back(p.name);
+  auto db = grammar::parse_db_text(
+      "e.db", evidence_db_text(scene, compute_evidence(scene, {}), all), sources, diags);
+  EXPECT_TRUE(mln && db && !diags.has_errors()) << diags.render(sources);
+  if (!mln || !db) return {};
+  auto built = engine::build_model(*mln, {*db}, diags);
+  EXPECT_TRUE(built) << diags.render(sources);
+  if (!built) return {};
+  return solve(built->model, built->databases.at(0), diags);
+}
+
+Marginals query_marginals(const std::string& scene_file, const std::string& rules_file) {
   const Scene scene = load_scene(kRoot + "/examples/scenes/" + scene_file);
   grammar::SourceManager sources;
   grammar::Diagnostics diags;
@@ -26,20 +64,7 @@ std::map<std::string, double> query_marginals(const std::string& scene_file,
   EXPECT_TRUE(sm) << diags.render(sources);
   if (!sm) return {};
   const engine::Database db = evidence_database(*sm, compute_evidence(scene, {}));
-  std::vector<engine::QueryPattern> query;
-  for (const char* name : {"hidden", "false"})
-    query.push_back({*sm->model.find_predicate(name), {}});
-  auto net = engine::ground(sm->model, db, query, {}, diags);
-  EXPECT_TRUE(net) << diags.render(sources);
-  if (!net) return {};
-  const engine::InferenceResult r = engine::infer_exact(*net);
-  EXPECT_TRUE(r.converged);
-  std::map<std::string, double> out;
-  for (std::size_t a = 0; a < net->num_atoms(); ++a) {
-    const auto id = engine::make_id<engine::AtomId>(a);
-    if (net->is_query(id)) out[engine::atom_name(sm->model, *net, id)] = r.marginals[a];
-  }
-  return out;
+  return solve(sm->model, db, diags);
 }
 
 TEST(SceneEndToEnd, Fig1FalseAndHidden) {
@@ -62,6 +87,18 @@ TEST(SceneEndToEnd, SoftCoreVariantGivesTheSameMarginals) {
   const auto core = query_marginals("fig1.scene.json", "tabletop_soft_core.mln");
   ASSERT_EQ(full.size(), core.size());
   for (const auto& [atom, p] : full) EXPECT_NEAR(core.at(atom), p, 1e-9) << atom;
+}
+
+// evidence_database (library) and evidence_db_text (the .db file) mean the same: closed-world
+// scene predicates also without true atoms (lone, stack2: nothing hovers or intersects).
+TEST(SceneEndToEnd, DatabaseAndDbTextAgree) {
+  for (const char* scene : {"fig1.scene.json", "lone.scene.json", "stack2.scene.json"}) {
+    const Marginals a = query_marginals(scene, "tabletop.mln");
+    const Marginals b = query_marginals_via_text(scene, "tabletop.mln");
+    ASSERT_EQ(a.size(), b.size()) << scene;
+    ASSERT_FALSE(a.empty());
+    for (const auto& [atom, p] : a) EXPECT_NEAR(b.at(atom), p, 1e-12) << scene << " " << atom;
+  }
 }
 
 TEST(SceneEndToEnd, SunkBoxIsFalse) {
