@@ -3,6 +3,8 @@
 // hold by construction).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <numeric>
 #include <random>
 
 #include "scene/evidence.hpp"
@@ -88,6 +90,30 @@ TEST(EvidenceProperties, ExplainDoesNotChangeTheEvidence) {
     EXPECT_EQ(a.higher, b.higher);
     EXPECT_EQ(a.hover, b.hover);
     for (const auto& p : b.pairs) EXPECT_FALSE(p.reason.empty());
+  }
+}
+
+// Renumbering the objects renumbers the evidence and changes nothing else.
+TEST(EvidenceProperties, ObjectOrderDoesNotMatter) {
+  std::mt19937_64 rng(5150);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Scene s = random_scene(rng, 7);
+    std::vector<std::size_t> perm(s.objects.size());
+    std::iota(perm.begin(), perm.end(), 0);
+    std::shuffle(perm.begin(), perm.end(), rng);
+    Scene t = s;
+    for (std::size_t i = 0; i < perm.size(); ++i) t.objects[i] = s.objects[perm[i]];
+    const SceneEvidence a = compute_evidence(s, {}), b = compute_evidence(t, {});
+    auto body = [&perm](std::size_t i) { return i == 0 ? 0 : perm[i - 1] + 1; };  // t -> s
+    for (std::size_t i = 0; i < b.num_bodies; ++i) {
+      EXPECT_EQ(b.stable[i], a.stable[body(i)]);
+      EXPECT_EQ(b.hover[i], a.hover[body(i)]);
+      for (std::size_t j = 0; j < b.num_bodies; ++j) {
+        EXPECT_EQ(b.at(b.contact, i, j), a.at(a.contact, body(i), body(j)));
+        EXPECT_EQ(b.at(b.intersect, i, j), a.at(a.intersect, body(i), body(j)));
+        EXPECT_EQ(b.at(b.higher, i, j), a.at(a.higher, body(i), body(j)));
+      }
+    }
   }
 }
 
