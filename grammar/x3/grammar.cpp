@@ -89,6 +89,9 @@ std::string describe(const ParseContext& pc, const char* first, const char* last
            "' after the formula; expected '^', 'v', '=>', '<=>', '.' or the end of the line";
   }
   if (which == "the end of the line") return "unexpected '" + next + "' after the atom";
+  if (which == "the end of the query item") {
+    return "unexpected '" + next + "' after the query item; expected ',' or the end of the line";
+  }
   // Every expectation point names a rule; an unnamed one would print a mangled type.
   std::string msg = "expected " + (which.find("boost") == std::string::npos ? which : "more");
   if (!prev.empty()) msg += " after '" + prev + "'";
@@ -174,7 +177,7 @@ bool parse_db_line(const ParseContext& ctx, const char* first, const char* last,
 
 bool parse_query_items(const ParseContext& ctx, const char* first, const char* last,
                        std::vector<ast::QueryItem>& out) {
-  return run(ctx, first, last, x3g::query_item % ',', out);
+  return run(ctx, first, last, x3g::query_list, out);
 }
 
 }  // namespace ksmc::grammar::detail

@@ -207,6 +207,9 @@ x3::rule<struct mapping_, ast::EvidenceAtom> const mapping = "a function mapping
 x3::rule<struct end_line_> const end_line = "the end of the line";
 x3::rule<struct close_atom_> const close_atom = "')'";
 x3::rule<struct query_item_, ast::QueryItem> const query_item = "a query atom or predicate";
+x3::rule<struct end_query_> const end_query = "the end of the query item";
+x3::rule<struct query_list_, std::vector<ast::QueryItem>> const query_list =
+    "a query atom or predicate";
 
 // ---------------------------------------------------------------------------------------------
 // Lexical rules
@@ -625,12 +628,14 @@ auto const set_query_item = [](auto& ctx) {
   _val(ctx) = std::move(q);
 };
 auto const query_item_def = (pos >> ident >> -args)[set_query_item];
+auto const end_query_def = x3::eoi;
+auto const query_list_def = (query_item >> *(',' > query_item)) > end_query;
 
 BOOST_SPIRIT_DEFINE(term_list, const_list, args, andor_op, ident, quoted, number_text, rparen,
                     rbrace, term_body, term, const_core, const_term, atom, equality, negation,
                     variable, quantified, paren, bare_name, unary, chain_step, chain, imp, formula,
                     factor, product_step, product, expr_step, expr, weight_part, end_formula,
                     formula_decl, domain_body, domain, function_decl, arg_decl, predicate_decl,
-                    evidence, end_line, close_atom, mapping, query_item)
+                    evidence, end_line, close_atom, mapping, query_item, end_query, query_list)
 
 }  // namespace ksmc::grammar::detail::x3g

@@ -108,9 +108,14 @@ TEST(QueryParser, Errors) {
   Diagnostics d;
   parse_query_text("-q", "smokes,friends(Anna", sm, d);
   parse_query_text("-q", "smokes;", sm, d);
+  parse_query_text("-q", "smokes,,friends", sm, d);
+  parse_query_text("-q", "smokes friends", sm, d);
   EXPECT_EQ(message_lines(d.render(sm)),
             "-q:1:20: error: expected ')' to close '(' opened at 1:15\n"
-            "-q:1:7: error: unknown character ';'\n");
+            "-q:1:7: error: unknown character ';'\n"
+            "-q:1:8: error: expected a query atom or predicate after ',', found ','\n"
+            "-q:1:8: error: unexpected 'friends' after the query item; expected ',' or the end "
+            "of the line\n");
 }
 
 }  // namespace
