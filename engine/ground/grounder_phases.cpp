@@ -79,10 +79,11 @@ bool create_query_atoms(GroundRun& run, const QueryMatcher& query) {
       }
     }
     if (n > run.options.max_atoms) {
-      run.diags.error(SourceLoc{}, "the query " + info.name + " would have " + std::to_string(n) +
-                                       " atoms (more than the bound " +
-                                       std::to_string(run.options.max_atoms) +
-                                       "); query fewer atoms or only those in ground formulas");
+      run.diags.error(
+          SourceLoc{},
+          "the query " + info.name + " would have " + std::to_string(n) +
+              " atoms (more than the bound " + std::to_string(run.options.max_atoms) +
+              "); query fewer atoms, or only those in ground formulas (--no-unconstrained-query)");
       return false;
     }
     // Mixed-radix counter over the free arguments, last argument fastest.
