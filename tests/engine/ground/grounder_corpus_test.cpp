@@ -196,6 +196,23 @@ TEST(GrounderCorpus, TuffySmokeCounts) {
   EXPECT_EQ(g2.net->num_atoms(), 10u);
 }
 
+TEST(GrounderCorpus, TuffyToyCounts) {
+  // corpus/tuffy/REFERENCE.md's naive count is 12 clauses over 7 atoms. Of those 12, the 4 with
+  // a1 = a2 contain !Friends(a2,a3) v Friends(a2,a3) (a tautology), which ksmc drops as true:
+  // 8 remain (27 groundings: 9 with a2 = a3 true by mySame, 6 by Friends evidence, 4 tautologies).
+  const std::string dir = kCorpus + "tuffy/toy/";
+  auto m = load_files(dir + "toyprog.mln", dir + "toyevidence.db");
+  ASSERT_TRUE(m->ok) << m->errors;
+  auto q = query(*m, "Friends");
+  auto g = ground_text(*m, q);
+  ASSERT_TRUE(g.net) << g.errors;
+  EXPECT_EQ(g.net->num_clauses(), 8u);
+  EXPECT_EQ(g.net->num_atoms(), 7u);
+  EXPECT_DOUBLE_EQ(g.net->stats().true_by_evidence_per_formula[0], 19);
+  EXPECT_NEAR(network_log_sum(*g.net), testing::brute_force_log_sum(m->model(), m->db(), q, {}),
+              1e-9);
+}
+
 TEST(GrounderCorpus, TestUniversityBigGroundsByJoins) {
   const std::string dir = kCorpus + "lomrf/Unit_Tests/";
   auto m = load_files(dir + "TestUniversityBIG.mln", dir + "TestUniversityEvidence_BIG.db");
