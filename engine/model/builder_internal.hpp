@@ -77,9 +77,9 @@ std::optional<double> evaluate_weight(const ast::Expr& e, grammar::Diagnostics& 
 /// Type-checks one formula statement (types, constants into domains, weight).
 std::optional<PendingFormula> build_formula(BuildContext& ctx, const ast::FormulaDecl& decl,
                                             std::uint32_t source_index);
-/// `*` then `+` expansion into the final formulas, appended to `out`.
-void expand_formula(const BuildContext& ctx, PendingFormula&& pending,
-                    std::vector<WeightedFormula>& out);
+/// `*` then `+` expansion into the final formulas, appended to `out`; a `+` variable over an
+/// empty domain gives no copies and a warning (`empty-expansion`).
+void expand_formula(BuildContext& ctx, PendingFormula&& pending, std::vector<WeightedFormula>& out);
 
 /// One evidence database; nullopt when it had errors.
 std::optional<Database> build_database(BuildContext& ctx, const ast::Database& db);

@@ -50,7 +50,7 @@ void append_expansion(std::string& s, const std::string& part) {
 
 }  // namespace
 
-void expand_formula(const BuildContext& ctx, PendingFormula&& pending,
+void expand_formula(BuildContext& ctx, PendingFormula&& pending,
                     std::vector<WeightedFormula>& out) {
   if (pending.star_paths.empty() && pending.plus_vars.empty()) {
     out.push_back(std::move(pending.wf));
@@ -88,7 +88,14 @@ void expand_formula(const BuildContext& ctx, PendingFormula&& pending,
   std::vector<const std::vector<ConstId>*> domains;
   for (std::uint32_t v : pending.plus_vars) {
     domains.push_back(&ctx.model.type(pending.wf.variables[v].type).domain);
-    if (domains.back()->empty()) return;  // an empty domain: no copies
+    if (domains.back()->empty()) {
+      const Variable& var = pending.wf.variables[v];
+      ctx.diags().warning("empty-expansion", pending.wf.loc,
+                          fmt::format("'+{}' ranges over the empty domain of type '{}': the "
+                                      "formula has no copies",
+                                      var.name, ctx.model.type(var.type).name));
+      return;
+    }
   }
   for (const WeightedFormula& base : signed_copies) {
     std::vector<std::size_t> pos(domains.size(), 0);

@@ -141,6 +141,19 @@ TEST(BuilderExpand, StarMakesAllSignCombinations) {
   EXPECT_EQ(print_formula(model, model.formulas[7]), "(P(B) ^ !Q(B))");
 }
 
+TEST(BuilderExpand, PlusOverAnEmptyDomainWarns) {
+  MlnBuilder m = one_pred();
+  m.pred("R", {"t", "u"}, at(4, 1));
+  m.soft(1, atom("R", {var("x"), plus_var("y")}), at(5, 1));
+  grammar::Diagnostics diags(grammar::WarningOptions{false, {"unused-predicate"}, false});
+  auto built = build_model(m.file, {}, diags);
+  ASSERT_TRUE(built);
+  EXPECT_TRUE(built->model.formulas.empty());
+  EXPECT_EQ(lines_of(diags), (std::vector<std::string>{
+                                 "5:1: warning: '+y' ranges over the empty domain of type 'u': "
+                                 "the formula has no copies"}));
+}
+
 TEST(BuilderDomains, RangesAndClosedDomains) {
   MlnBuilder m;
   m.range("n", 1, 20, at(1, 1)).pred("V", {"n"}, at(2, 1));
