@@ -270,7 +270,14 @@ auto const set_term = [](auto& ctx) {
   t.loc = pctx(ctx).loc(at_c<0>(a));
   _val(ctx) = std::move(t);
 };
-auto const term_def = nest[(pos >> x3::matches['+'] >> x3::matches['?'] >> term_body)[set_term]];
+/// Alchemy's `p(x, y!)` in a formula (exactly one true grounding per x): recognised, rejected.
+auto const reject_bang = [](auto& ctx) {
+  throw SyntaxError(_attr(ctx),
+                    "'!' after a formula argument (Alchemy's 'p(x, y!)' shorthand) "
+                    "is not supported yet; declare the argument with '!' instead");
+};
+auto const term_def = nest[(pos >> x3::matches['+'] >> x3::matches['?'] >> term_body)[set_term] >>
+                           -(pos >> x3::lit('!') >> &(x3::lit(',') | ')'))[reject_bang]];
 
 /// Constants in domains and evidence: identifiers of any case, numbers, quoted strings.
 auto const set_ident_const = [](auto& ctx) {

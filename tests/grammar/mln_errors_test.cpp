@@ -128,6 +128,9 @@ INSTANTIATE_TEST_SUITE_P(
         Unsupported{"-float('inf') p(x)",
                     "test.mln:3:2: error: Python expressions in weights ('float(...)', pracmln) "
                     "are not supported yet\n"},
+        Unsupported{"q(x, y!)",
+                    "test.mln:3:7: error: '!' after a formula argument (Alchemy's 'p(x, y!)' "
+                    "shorthand) is not supported yet; declare the argument with '!' instead\n"},
         Unsupported{"!p(x) v sum([x+1])",
                     "test.mln:3:13: error: arithmetic terms ('[x+1]', RockIt) are not supported "
                     "yet\n"}));
