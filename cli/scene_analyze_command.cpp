@@ -26,6 +26,7 @@ struct AnalyzeFlags {
   scene::AnalyzeOptions options;
   std::string moves = "object";
   std::string method = "auto";
+  std::string prior = "max";
   std::uint32_t samples = 0;  // 0 = the method's default
   bool no_pnp = false;
   std::string report_path, graph_path, overlay_path;
@@ -45,6 +46,9 @@ std::string check_flags(AnalyzeFlags& f) {
     f.options.ddmcmc.moves = scene::MoveMode::Joint;
   else
     return "--moves: expected 'object' or 'joint', got '" + f.moves + "'";
+  auto prior = scene::parse_prior_mode(f.prior);
+  if (!prior) return "--prior: expected 'max' or 'sum', got '" + f.prior + "'";
+  f.options.prior.mode = *prior;
   auto method = scene::parse_query_method(f.method);
   if (!method) return "--method: expected auto, exact, mcsat or gibbs, got '" + f.method + "'";
   f.options.marginals.method = *method;
@@ -192,6 +196,10 @@ void add_scene_analyze_command(CLI::App& scene, Runner& run) {
                 "Gaussian noise candidates only (no PnP fit, Laplace or snap candidates)");
   cmd->add_option("--method", flags->method,
                   "Final marginals: auto (exact when small, else mcsat), exact, mcsat, gibbs")
+      ->capture_default_str();
+  cmd->add_option("--prior", flags->prior,
+                  "Prior of a scene graph: max (score of its most probable world) or sum (log "
+                  "sum over the completions of the query atoms)")
       ->capture_default_str();
   cmd->add_option("--samples", flags->samples, "Samples for mcsat/gibbs (default 20000)");
   cmd->add_option("--pose-prior-rot", o.likelihood.pose_prior_rot_rad,

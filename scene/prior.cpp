@@ -14,6 +14,12 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+std::optional<PriorMode> parse_prior_mode(const std::string& name) {
+  if (name == "sum") return PriorMode::Sum;
+  if (name == "max") return PriorMode::Max;
+  return std::nullopt;
+}
+
 std::string MlnPriorOptions::validate() const {
   if (auto e = evidence.validate(); !e.empty()) return "evidence." + e;
   if (max_elimination_entries < 2) return "max_elimination_entries: must be at least 2";
@@ -75,6 +81,13 @@ MlnScenePrior::Cached MlnScenePrior::compute(const SceneEvidence& evidence) {
     return c;
   }
   t0 = std::chrono::steady_clock::now();
+  if (options_.mode == PriorMode::Max) {
+    c.log_prior = log_max_score_elimination(*net, options_.max_elimination_entries);
+    stats_.seconds_partition += seconds_since(t0);
+    if (std::isinf(c.log_prior) && c.log_prior < 0)
+      c.violation = "the hard rules cannot all be satisfied for this scene graph";
+    return c;
+  }
   try {
     c.log_prior = engine::log_partition_exact(*net, options_.exact);
   } catch (const engine::InferenceError&) {

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -45,8 +46,25 @@ class ScenePrior {
   virtual PriorEvaluation evaluate(std::span<const Pose> poses) = 0;
 };
 
+/// How the query atoms y are removed from the world's score sum_i w_i n_i(e, y).
+enum class PriorMode {
+  /// log sum_y exp(score): the MLN's unnormalized probability of the evidence world (the
+  /// "completions" reading). Measured weakness: worlds in which a hard rule's premise is false
+  /// leave more atoms free and gain up to log 2 per atom, so a correct stack (r10 binds
+  /// supportive/supported) can score below the same stack sunk into the table.
+  Sum,
+  /// max_y score: the score of the most probable world with this evidence (the paper's
+  /// "probability of a possible world x", taking x's query atoms at their MAP values). Every
+  /// violated soft rule the evidence forces costs its weight. Default.
+  Max,
+};
+
+/// "sum" or "max"; nullopt otherwise.
+[[nodiscard]] std::optional<PriorMode> parse_prior_mode(const std::string& name);
+
 struct MlnPriorOptions {
   EvidenceOptions evidence;  ///< tolerances of the scene predicates
+  PriorMode mode = PriorMode::Max;
   /// Exact enumeration bound per component (engine default 26 unknown atoms). Components above it
   /// are summed by variable elimination (still exact) when its largest table stays within
   /// max_elimination_entries; otherwise PriorError is thrown (an approximate prior for such
@@ -104,6 +122,12 @@ class MlnScenePrior : public ScenePrior {
 /// order) so that large components with a tree-like structure stay exact. Throws PriorError when
 /// a table would exceed `max_entries`.
 [[nodiscard]] double log_partition_elimination(const engine::GroundNetwork& net,
+                                               std::uint64_t max_entries);
+
+/// max over the unknown atoms (respecting hard features and blocks) of the sum of satisfied
+/// feature weights, plus log_constant(): the log unnormalized probability of the MAP world.
+/// -inf when the hard features cannot be satisfied. Throws PriorError past `max_entries`.
+[[nodiscard]] double log_max_score_elimination(const engine::GroundNetwork& net,
                                                std::uint64_t max_entries);
 
 }  // namespace ksmc::scene

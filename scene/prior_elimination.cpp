@@ -79,7 +79,7 @@ Factor block_factor(const engine::GroundNetwork& net, std::size_t b, std::uint64
 
 /// Multiplies the factors and sums out `v`.
 Factor eliminate(const std::vector<const Factor*>& factors, std::uint32_t v,
-                 std::uint64_t max_entries) {
+                 std::uint64_t max_entries, bool maximize) {
   std::vector<std::uint32_t> scope;
   for (const auto* f : factors) scope.insert(scope.end(), f->vars.begin(), f->vars.end());
   std::sort(scope.begin(), scope.end());
@@ -104,14 +104,16 @@ Factor eliminate(const std::vector<const Factor*>& factors, std::uint32_t v,
     // Drop bit vpos to index the output.
     const std::size_t low = a & ((std::size_t{1} << vpos) - 1);
     const std::size_t o = low | ((a >> (vpos + 1)) << vpos);
-    out.table[o] = log_add(out.table[o], s);
+    out.table[o] = maximize ? std::max(out.table[o], s) : log_add(out.table[o], s);
   }
   return out;
 }
 
 }  // namespace
 
-double log_partition_elimination(const engine::GroundNetwork& net, std::uint64_t max_entries) {
+namespace {
+
+double eliminate_all(const engine::GroundNetwork& net, std::uint64_t max_entries, bool maximize) {
   std::vector<Factor> factors;
   for (std::size_t f = 0; f < net.num_features(); ++f)
     factors.push_back(feature_factor(net, f, max_entries));
@@ -127,7 +129,7 @@ double log_partition_elimination(const engine::GroundNetwork& net, std::uint64_t
     if (in_factor[v])
       remaining.push_back(v);
     else
-      total += std::log(2.0);  // an atom in no feature: both values count
+      total += maximize ? 0.0 : std::log(2.0);  // an atom in no feature: both values count
   }
   while (!remaining.empty()) {
     // Min-size heuristic: eliminate the variable whose joint scope is smallest.
@@ -154,7 +156,7 @@ double log_partition_elimination(const engine::GroundNetwork& net, std::uint64_t
         rest.push_back(std::move(f));
     }
     for (const auto& f : moved) touching.push_back(&f);
-    Factor merged = eliminate(touching, v, max_entries);
+    Factor merged = eliminate(touching, v, max_entries, maximize);
     if (merged.vars.empty()) {
       total += merged.table[0];
     } else {
@@ -164,6 +166,16 @@ double log_partition_elimination(const engine::GroundNetwork& net, std::uint64_t
   }
   for (const auto& f : factors) total += f.table[0];  // factors without variables
   return total;
+}
+
+}  // namespace
+
+double log_partition_elimination(const engine::GroundNetwork& net, std::uint64_t max_entries) {
+  return eliminate_all(net, max_entries, /*maximize=*/false);
+}
+
+double log_max_score_elimination(const engine::GroundNetwork& net, std::uint64_t max_entries) {
+  return eliminate_all(net, max_entries, /*maximize=*/true);
 }
 
 }  // namespace ksmc::scene

@@ -129,6 +129,22 @@ TEST(Analyze, ReportJson) {
   EXPECT_EQ(j["iterations"][0]["object"], f.scene.objects[0].constant);
 }
 
+TEST(Analyze, StackStaysAStack) {
+  // The two-box stack must keep its support relations: under the default (max) prior the
+  // intersecting variants the chain visits score lower. (Under the sum prior they score higher:
+  // see PriorMode::Sum.)
+  const auto l =
+      load(load_scene(kRoot + "/examples/scenes/stack2.scene.json"), kRoot + "/rules/tabletop.mln");
+  const SceneAnalysis a = analyze_scene(l.scene, l.model, {});
+  for (std::size_t b = 1; b < a.graph.nodes.size(); ++b) {
+    EXPECT_NE(a.graph.nodes[b].false_estimate, Decision::Yes) << b;
+    EXPECT_NE(a.graph.nodes[b].hidden_below, Decision::Yes) << b;
+  }
+  int supports = 0;
+  for (const auto& e : a.graph.edges) supports += e.kind == SceneGraphEdge::Kind::Support;
+  EXPECT_EQ(supports, 2);
+}
+
 TEST(Analyze, SceneWithoutKeypointsStillRuns) {
   auto f = fig1();
   for (auto& o : f.scene.objects) o.keypoints = {};
@@ -181,9 +197,13 @@ TEST(Analyze, PriorByHandAndCache) {
       "stable(object)\ntable(object)\nfalse(object)\n1.5  stable(o) => !false(o)\n";
   const auto l = load(load_scene(kRoot + "/examples/scenes/lone.scene.json"),
                       write_rules("one_rule.mln", rules));
-  MlnScenePrior prior(l.scene, l.model);
+  MlnPriorOptions sum_mode;
+  sum_mode.mode = PriorMode::Sum;
+  MlnScenePrior prior(l.scene, l.model, sum_mode);
+  MlnScenePrior max_prior(l.scene, l.model);  // default: the MAP world's score
   std::vector<Pose> poses;
   for (const auto& o : l.scene.objects) poses.push_back(o.pose_table);
+  EXPECT_NEAR(max_prior.evaluate(poses).log_prior, 2 * 1.5, 1e-9);
   const auto first = prior.evaluate(poses);
   EXPECT_NEAR(first.log_prior, 2 * std::log(1 + std::exp(1.5)), 1e-9);
   EXPECT_FALSE(first.cache_hit);
@@ -201,6 +221,7 @@ TEST(Analyze, PriorByHandAndCache) {
       Eigen::AngleAxisd(0.785, Eigen::Vector3d::UnitX()).toRotationMatrix() * poses[0].linear();
   const auto tipped = prior.evaluate(poses);
   EXPECT_NEAR(tipped.log_prior, std::log(1 + std::exp(1.5)) + 1.5 + std::log(2.0), 1e-9);
+  EXPECT_NEAR(max_prior.evaluate(poses).log_prior, 2 * 1.5, 1e-9);
 }
 
 TEST(Analyze, HardRuleBrokenMeansPriorZero) {

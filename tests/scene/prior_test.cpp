@@ -86,6 +86,42 @@ TEST(PriorElimination, MatchesBruteForce) {
   }
 }
 
+TEST(PriorElimination, MaxMatchesBruteForce) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const auto net = random_network(seed, 4 + seed % 8, 6 + seed, seed % 3 == 0);
+    // Brute force: the best state's score.
+    double best = -std::numeric_limits<double>::infinity();
+    const std::size_t n = net.num_atoms();
+    for (std::uint64_t st = 0; st < (std::uint64_t{1} << n); ++st) {
+      auto value = [&](AtomId a) { return ((st >> engine::index(a)) & 1u) != 0; };
+      bool ok = true;
+      for (std::size_t b = 0; b < net.num_blocks() && ok; ++b) {
+        int ones = 0;
+        for (auto a : net.block_atoms(b)) ones += value(a);
+        ok = ones == 1;
+      }
+      double score = 0;
+      for (std::size_t f = 0; f < net.num_features() && ok; ++f) {
+        const auto& feat = net.feature(f);
+        bool sat = true;
+        for (auto c = feat.clause_begin; c < feat.clause_end && sat; ++c) {
+          bool cs = false;
+          for (auto lit : net.clause(c)) cs |= lit.holds(value(lit.atom()));
+          sat = cs;
+        }
+        if (feat.hard && !sat) ok = false;
+        if (!feat.hard && sat) score += feat.weight;
+      }
+      if (ok) best = std::max(best, score);
+    }
+    const double got = log_max_score_elimination(net, 1 << 20);
+    if (std::isinf(best))
+      EXPECT_EQ(got, best) << seed;
+    else
+      EXPECT_NEAR(got, best + net.log_constant(), 1e-9) << seed;
+  }
+}
+
 TEST(PriorElimination, MatchesExactEnumeration) {
   const auto net = random_network(99, 14, 20, true);
   EXPECT_NEAR(log_partition_elimination(net, 1 << 20), engine::log_partition_exact(net), 1e-9);
