@@ -1,20 +1,327 @@
-// SCAFFOLD: replaced by the infer command's implementation.
+// `ksmc infer MODEL.mln -e EVIDENCE.db -q QUERY [--method exact|mcsat|gibbs|map] ...`: marginals
+// of the query atoms (Alchemy's `atom probability` lines by default) or a MAP state.
+//
+// Exit codes: 0 success; 2 bad input or usage (also inference that cannot run: a component too
+// large for --method exact, hard formulas that cannot be satisfied); 130 interrupted (Ctrl-C or
+// SIGTERM): the sampler stops, nothing is written, stderr says how far it got.
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <fstream>
 #include <iostream>
+#include <memory>
+#include <mutex>
+#include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/infer_output.hpp"
+#include "cli/load.hpp"
+#include "engine/ground/grounder.hpp"
+#include "engine/infer/inference.hpp"
+#include "engine/model/normal_form.hpp"
+#include "fmt/format.h"
+#include "grammar/parse.hpp"
 
 namespace ksmc::cli {
+namespace {
+
+constexpr int kInterrupted = 130;
+
+struct InferArgs {
+  std::string model;
+  std::vector<std::string> evidence;
+  std::vector<std::string> query;
+  std::vector<std::string> query_files;
+  std::string method = "mcsat";
+  engine::SamplerOptions sampler;
+  engine::ExactOptions exact;
+  engine::MaxWalkSatOptions map;
+  std::string format = "text";
+  int precision = 6;
+  std::string output;
+  std::string weight_split = "formula";
+  std::vector<std::string> cw, ow;
+  std::string dialect = "alchemy";
+  std::uint64_t max_ground = engine::GroundOptions{}.max_ground;
+  WarningFlags warnings;
+};
+
+bool resolve_names(const engine::Model& m, const std::vector<std::string>& names, const char* flag,
+                   std::vector<engine::PredId>& out, grammar::Diagnostics& diags) {
+  bool ok = true;
+  for (const std::string& n : names) {
+    if (auto p = m.find_predicate(n)) {
+      out.push_back(*p);
+    } else {
+      diags.error(grammar::SourceLoc{}, fmt::format("{}: unknown predicate {}", flag, n));
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+// Progress on stderr, only on a terminal; calls come serialized from the sampler.
+class Progress {
+ public:
+  explicit Progress(bool on) : on_(on) {}
+  std::function<void(double)> callback() {
+    if (!on_) return {};
+    return [this](double f) {
+      int pct = static_cast<int>(f * 100);
+      if (pct == last_) return;
+      last_ = pct;
+      std::cerr << fmt::format("\rksmc infer: {:3d}%", pct) << std::flush;
+      shown_ = true;
+    };
+  }
+  void clear() {
+    if (shown_) std::cerr << "\r                \r" << std::flush;
+    shown_ = false;
+  }
+
+ private:
+  bool on_;
+  bool shown_ = false;
+  int last_ = -1;
+};
+
+int run_infer(const InferArgs& args) {
+  grammar::SourceManager sources;
+  grammar::Diagnostics diags(args.warnings.options());
+  const auto fail = [&] {
+    print_diagnostics(diags, sources);
+    return kBadInput;
+  };
+  LoadRequest request;
+  request.model_path = args.model;
+  request.evidence_paths = args.evidence;
+  request.parse.dialect =
+      args.dialect == "pracmln" ? grammar::Dialect::Pracmln : grammar::Dialect::Alchemy;
+  auto loaded = load_model(request, sources, diags);
+  if (!loaded) {
+    if (!diags.has_errors()) std::cerr << "ksmc infer: error: cannot read the model or evidence\n";
+    return fail();
+  }
+  // One world: the databases of all evidence files together.
+  engine::Database db;
+  for (std::size_t i = 0; i < loaded->evidence.size(); ++i) {
+    if (loaded->evidence[i].databases.size() > 1) {
+      diags.error(grammar::SourceLoc{},
+                  fmt::format("not supported yet: inference with several databases at once ({} "
+                              "has {}; they are separate worlds, for learning)",
+                              args.evidence[i], loaded->evidence[i].databases.size()));
+      return fail();
+    }
+  }
+  for (engine::Database& d : loaded->built.databases) {
+    for (auto& a : d.atoms) db.atoms.push_back(std::move(a));
+    for (auto p : d.declared_closed) db.declared_closed.push_back(p);
+  }
+  engine::Model model = args.weight_split == "clauses"
+                            ? engine::split_weights_over_clauses(loaded->built.model)
+                            : std::move(loaded->built.model);
+
+  std::vector<grammar::ast::QueryItem> items;
+  for (const std::string& q : args.query) {
+    if (auto parsed = grammar::parse_query_text("-q", q, sources, diags)) {
+      items.insert(items.end(), parsed->begin(), parsed->end());
+    }
+  }
+  for (const std::string& path : args.query_files) {
+    std::ifstream in(path);
+    if (!in) {
+      std::cerr << "ksmc infer: error: cannot read query file " << path << '\n';
+      return kBadInput;
+    }
+    std::stringstream text;
+    text << in.rdbuf();
+    if (auto parsed = grammar::parse_query_text(path, text.str(), sources, diags)) {
+      items.insert(items.end(), parsed->begin(), parsed->end());
+    }
+  }
+  if (diags.has_errors()) return fail();
+  if (items.empty()) {
+    std::cerr << "ksmc infer: error: no query: give -q PREDICATES/ATOMS or --query-file FILE\n";
+    return kBadInput;
+  }
+  auto query = engine::resolve_query(model, items, diags);
+  engine::GroundOptions gopt;
+  gopt.max_ground = args.max_ground;
+  bool names_ok = resolve_names(model, args.cw, "--cw", gopt.closed_world, diags);
+  names_ok = resolve_names(model, args.ow, "--ow", gopt.open_world, diags) && names_ok;
+  if (!query || !names_ok || diags.has_errors()) return fail();
+
+  const auto t_ground = std::chrono::steady_clock::now();
+  auto net = engine::ground(model, db, *query, gopt, diags);
+  print_diagnostics(diags, sources);
+  if (!net || diags.has_errors()) return kBadInput;
+  RunInfo info;
+  info.atoms = net->num_atoms();
+  info.features = net->num_features();
+  info.clauses = net->num_clauses();
+  info.components = net->num_components();
+  info.ground_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_ground).count();
+
+  std::vector<ReportedAtom> reported;
+  for (std::size_t a = 0; a < net->num_atoms(); ++a) {
+    auto id = engine::make_id<engine::AtomId>(a);
+    if (net->is_query(id)) {
+      reported.push_back({engine::atom_name(model, *net, id), static_cast<std::uint32_t>(a)});
+    }
+  }
+  std::sort(reported.begin(), reported.end(), [](const ReportedAtom& x, const ReportedAtom& y) {
+    return natural_less(x.name, y.name);
+  });
+
+  Progress progress(stderr_is_terminal());
+  std::string text;
+  const std::atomic<bool>* cancel = interrupt_flag();
+  try {
+    if (args.method == "map") {
+      engine::MaxWalkSatOptions mo = args.map;
+      mo.seed = args.sampler.seed;
+      mo.max_seconds = args.sampler.max_seconds;
+      mo.cancel = cancel;
+      engine::MapResult r = engine::infer_map(*net, mo);
+      if (cancel->load()) {
+        std::cerr << fmt::format(
+            "ksmc infer: interrupted after {} MaxWalkSAT flips ({:.2f} s); "
+            "nothing written\n",
+            r.flips, r.seconds);
+        return kInterrupted;
+      }
+      text = format_map(reported, r, args.format, info);
+      if (r.stopped_early) std::cerr << "ksmc infer: note: " << r.message << '\n';
+    } else {
+      engine::InferenceResult r;
+      engine::SamplerOptions so = args.sampler;
+      so.cancel = cancel;
+      so.progress = progress.callback();
+      if (args.method == "exact") {
+        r = engine::infer_exact(*net, args.exact);
+      } else if (args.method == "gibbs") {
+        engine::GibbsOptions go;
+        go.sampler = so;
+        r = engine::infer_gibbs(*net, go);
+      } else {
+        engine::McSatOptions mo;
+        mo.sampler = so;
+        r = engine::infer_mcsat(*net, mo);
+      }
+      progress.clear();
+      if (cancel->load()) {
+        std::cerr << fmt::format(
+            "ksmc infer: interrupted after {} samples ({:.2f} s); nothing "
+            "written\n",
+            r.samples, r.seconds);
+        return kInterrupted;
+      }
+      text = format_marginals(reported, r, args.format, args.precision, info);
+      if (r.stopped_early) std::cerr << "ksmc infer: note: " << r.message << '\n';
+      if (!r.converged) {
+        std::cerr << fmt::format(
+            "ksmc infer: warning: chains disagree (R-hat {:.3f} >= 1.1); "
+            "the marginals may be wrong, draw more samples\n",
+            r.rhat);
+      }
+    }
+  } catch (const engine::InferenceError& e) {
+    progress.clear();
+    if (cancel->load()) {
+      std::cerr << "ksmc infer: interrupted before the first sample; nothing written\n";
+      return kInterrupted;
+    }
+    std::cerr << "ksmc infer: error: " << e.what() << '\n';
+    return kBadInput;
+  }
+  if (!args.output.empty()) {
+    if (std::string err = write_file_atomically(args.output, text); !err.empty()) {
+      std::cerr << "ksmc infer: error: " << err << '\n';
+      return kBadInput;
+    }
+  } else {
+    std::cout << text << std::flush;
+  }
+  return kOk;
+}
+
+}  // namespace
 
 void add_infer_command(CLI::App& app, Runner& run) {
-  auto* cmd = app.add_subcommand("infer", "(not implemented yet)");
-  cmd->allow_extras();
-  cmd->callback([&run] {
-    run = [] {
-      std::cerr << "ksmc infer: not implemented yet\n";
-      return kBadInput;
-    };
-  });
+  auto args = std::make_shared<InferArgs>();
+  auto* cmd = app.add_subcommand(
+      "infer", "Marginals of query atoms (MC-SAT by default) or a MAP state of a model");
+  cmd->add_option("model", args->model, "The .mln file (Alchemy: -i)")->required();
+  cmd->add_option("-e,--evidence", args->evidence,
+                  "Evidence .db file (repeatable, or comma-separated as in Alchemy)")
+      ->delimiter(',');
+  cmd->add_option("-q,--query", args->query,
+                  "Query predicates and atoms, e.g. 'Smokes,Friends(Anna,x)' (repeatable)");
+  cmd->add_option("--query-file", args->query_files,
+                  "File of query atoms or predicates, one or more a line (repeatable)");
+  cmd->add_option("--method", args->method,
+                  "exact (enumeration per component), mcsat (default), gibbs, or map "
+                  "(MaxWalkSAT); Alchemy: -ms, -p, -m")
+      ->check(CLI::IsMember({"exact", "mcsat", "gibbs", "map"}))
+      ->capture_default_str();
+  cmd->add_option("--seed", args->sampler.seed, "Random seed (same seed and threads: same output)")
+      ->capture_default_str();
+  cmd->add_option("--samples", args->sampler.samples,
+                  "Samples per chain after burn-in (Alchemy: -maxSteps)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--burn-in", args->sampler.burn_in, "Samples per chain discarded first")
+      ->capture_default_str();
+  cmd->add_option("--chains", args->sampler.chains, "Independent chains (R-hat needs >= 2)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--threads", args->sampler.threads, "Worker threads for the chains")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-seconds", args->sampler.max_seconds,
+                  "Stop sampling after this many seconds (0 = no bound); says so on stderr")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--exact-below", args->sampler.exact_below_bits,
+                  "Samplers solve components with at most 2^N states exactly (0 = sample all)")
+      ->check(CLI::Range(0, 30))
+      ->capture_default_str();
+  cmd->add_option("--exact-max-atoms", args->exact.max_component_atoms,
+                  "--method exact refuses components with more than 2^N states")
+      ->check(CLI::Range(1, 40))
+      ->capture_default_str();
+  cmd->add_option("--max-flips", args->map.max_flips, "MaxWalkSAT flips per try")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--tries", args->map.tries, "MaxWalkSAT tries")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--format", args->format, "text (Alchemy's atom probability lines), json, table")
+      ->check(CLI::IsMember({"text", "json", "table"}))
+      ->capture_default_str();
+  cmd->add_option("--precision", args->precision, "Significant digits of probabilities")
+      ->check(CLI::Range(1, 17))
+      ->capture_default_str();
+  cmd->add_option("-o,--output", args->output,
+                  "Write the results to FILE (atomically; Alchemy: -r)");
+  cmd->add_option("--weight-split", args->weight_split,
+                  "formula: one feature per ground formula (default); clauses: Alchemy's "
+                  "semantics, the weight divided among the formula's CNF clauses")
+      ->check(CLI::IsMember({"formula", "clauses"}))
+      ->capture_default_str();
+  cmd->add_option("--cw", args->cw, "Closed-world predicates (comma-separated)")->delimiter(',');
+  cmd->add_option("--ow", args->ow, "Open-world predicates (comma-separated)")->delimiter(',');
+  cmd->add_option("--dialect", args->dialect,
+                  "Precedence of ^ and v: alchemy (^ binds tighter) or pracmln (v binds tighter)")
+      ->check(CLI::IsMember({"alchemy", "pracmln"}))
+      ->capture_default_str();
+  cmd->add_option("--max-ground", args->max_ground,
+                  "Stop with an error when a formula would have more candidate groundings")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  add_warning_flags(*cmd, args->warnings);
+  cmd->callback([&run, args] { run = [args] { return run_infer(*args); }; });
 }
 
 }  // namespace ksmc::cli

@@ -68,6 +68,9 @@ struct McSatOptions {
   std::uint32_t segment = 4;
   double walksat_noise = 0.5;  ///< probability of a random literal in a WalkSAT move
   double temperature = 0.5;    ///< simulated-annealing temperature (per false clause)
+  /// Probability that an SA move flips a random atom together with another atom of one of its
+  /// clauses (outside mutex blocks) instead of alone.
+  double pair_probability = 0.3;
   /// SampleSAT moves per sample; 0 = automatic: flips_per_atom * (sampled atoms), at least 100.
   std::uint32_t max_flips = 0;
   double flips_per_atom = 4.0;  ///< used when max_flips = 0

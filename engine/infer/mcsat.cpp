@@ -43,6 +43,7 @@ class McSatChain final : public Chain {
     params_.noise = options.walksat_noise;
     params_.temperature = options.temperature;
     params_.segment = options.segment;
+    params_.pair_probability = options.pair_probability;
     params_.flips =
         options.max_flips > 0
             ? options.max_flips

@@ -33,6 +33,7 @@ std::string McSatOptions::validate() const {
   if (!probability(walksat_probability)) return "walksat_probability: must be in [0, 1]";
   if (!probability(walksat_noise)) return "walksat_noise: must be in [0, 1]";
   if (!std::isfinite(temperature) || temperature <= 0) return "temperature: must be > 0";
+  if (!probability(pair_probability)) return "pair_probability: must be in [0, 1]";
   if (!std::isfinite(flips_per_atom) || flips_per_atom <= 0) return "flips_per_atom: must be > 0";
   return {};
 }

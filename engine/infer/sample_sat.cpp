@@ -179,6 +179,18 @@ Move SatState::random_move(std::uint32_t x, Rng& rng) const {
   return {x, y};
 }
 
+Move SatState::pair_move(std::uint32_t x, Rng& rng) const {
+  // The pair is drawn from the static clause structure only, so proposing {x, y} from a state
+  // and from the state with both flipped has the same probability: a symmetric proposal.
+  if (net_->atom_block(make_id<AtomId>(x)) != GroundNetwork::kNoBlock) return {};
+  auto oc = occ(x);
+  if (oc.empty()) return {};
+  auto lits = net_->clause(oc[rng.below(static_cast<std::uint32_t>(oc.size()))].clause);
+  const std::uint32_t y = index(lits[rng.below(static_cast<std::uint32_t>(lits.size()))].atom());
+  if (y == x || net_->atom_block(make_id<AtomId>(y)) != GroundNetwork::kNoBlock) return {};
+  return {x, y};
+}
+
 void SatState::walksat_move(Rng& rng, double noise) {
   const std::uint32_t c = unsat_[rng.below(static_cast<std::uint32_t>(unsat_.size()))];
   auto lits = net_->clause(c);
@@ -222,10 +234,12 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
     if (!unsat_.empty() && rng.chance(p.walksat_probability)) {
       walksat_move(rng, p.noise);
     } else {
-      Move m = random_move(movable[rng.below(n)], rng);
-      if (m.empty()) continue;
-      int d = delta(m);
-      if (d <= 0 || (d <= kTable && rng.uniform() < accept[d])) apply(m);
+      const std::uint32_t x = movable[rng.below(n)];
+      Move m = rng.chance(p.pair_probability) ? pair_move(x, rng) : random_move(x, rng);
+      if (!m.empty()) {
+        int d = delta(m);
+        if (d <= 0 || (d <= kTable && rng.uniform() < accept[d])) apply(m);
+      }
     }
     if (p.segment == 0) {
       if (unsat_.empty()) undo_.clear();

@@ -26,6 +26,9 @@ struct SampleSatParams {
   double noise = 0.5;                ///< random literal in a WalkSAT move
   double temperature = 0.5;          ///< SA: a move breaking d clauses is taken w.p. e^{-d/T}
   std::uint64_t flips = 1000;        ///< moves per sample
+  /// SA moves that flip two atoms of one clause together (a symmetric proposal: it crosses
+  /// barriers such as "exactly one of these" written as hard clauses in one move).
+  double pair_probability = 0.3;
   /// 0: classic SampleSAT, end in the last satisfying state visited (near-uniform). k > 0:
   /// segments of k moves; a segment that ends outside the satisfying set is undone. With
   /// walksat_probability = 0 every segment is a reversible Metropolis walk at temperature T whose
@@ -72,6 +75,7 @@ class SatState {
   int delta(const Move& m);
   Move make_literal_true(Literal l, Rng& rng) const;
   Move random_move(std::uint32_t atom, Rng& rng) const;
+  Move pair_move(std::uint32_t atom, Rng& rng) const;
   void walksat_move(Rng& rng, double noise);
 
   // Per atom, the clauses it occurs in, each once, with how many positive and negative

@@ -1,0 +1,129 @@
+#include "cli/infer_output.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fmt/format.h"
+
+namespace ksmc::cli {
+
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const bool da = std::isdigit(static_cast<unsigned char>(a[i])) != 0;
+    const bool db = std::isdigit(static_cast<unsigned char>(b[j])) != 0;
+    if (da && db) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie])) != 0) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je])) != 0) ++je;
+      // Compare digit runs by value: strip leading zeros, then length, then text.
+      std::size_t is = i, js = j;
+      while (is + 1 < ie && a[is] == '0') ++is;
+      while (js + 1 < je && b[js] == '0') ++js;
+      if (ie - is != je - js) return ie - is < je - js;
+      int c = a.compare(is, ie - is, b, js, je - js);
+      if (c != 0) return c < 0;
+      i = ie;
+      j = je;
+      continue;
+    }
+    if (a[i] != b[j]) return a[i] < b[j];
+    ++i;
+    ++j;
+  }
+  if ((a.size() - i) != (b.size() - j)) return a.size() - i < b.size() - j;
+  return a < b;
+}
+
+namespace {
+
+nlohmann::json number_or_null(double v) {
+  if (std::isnan(v) || std::isinf(v)) return nullptr;
+  return v;
+}
+
+nlohmann::json run_json(const RunInfo& info) {
+  return {{"atoms", info.atoms},
+          {"features", info.features},
+          {"clauses", info.clauses},
+          {"components", info.components},
+          {"ground_seconds", info.ground_seconds}};
+}
+
+std::string table(const std::vector<std::pair<std::string, std::string>>& rows,
+                  const std::string& head) {
+  std::size_t w = 4;
+  for (const auto& r : rows) w = std::max(w, r.first.size());
+  std::string out = fmt::format("{:<{}}  {}\n", "atom", w, head);
+  out +=
+      std::string(w, '-') + "  " + std::string(std::max<std::size_t>(head.size(), 8), '-') + "\n";
+  for (const auto& r : rows) out += fmt::format("{:<{}}  {}\n", r.first, w, r.second);
+  return out;
+}
+
+}  // namespace
+
+std::string format_marginals(const std::vector<ReportedAtom>& atoms,
+                             const engine::InferenceResult& result, const std::string& format,
+                             int precision, const RunInfo& info) {
+  auto prob = [&](const ReportedAtom& a) { return result.marginals[a.atom]; };
+  if (format == "json") {
+    nlohmann::ordered_json marg = nlohmann::ordered_json::object();
+    for (const ReportedAtom& a : atoms) marg[a.name] = prob(a);
+    nlohmann::ordered_json j;
+    j["method"] = result.method;
+    j["marginals"] = marg;
+    j["samples"] = result.samples;
+    j["chains"] = result.chains;
+    j["seconds"] = result.seconds;
+    j["rhat"] = number_or_null(result.rhat);
+    j["min_ess"] = number_or_null(result.min_ess);
+    j["converged"] = result.converged;
+    j["stopped_early"] = result.stopped_early;
+    j["message"] = result.message;
+    j["network"] = run_json(info);
+    return j.dump(2) + "\n";
+  }
+  std::vector<std::pair<std::string, std::string>> rows;
+  for (const ReportedAtom& a : atoms)
+    rows.emplace_back(a.name, fmt::format("{:.{}g}", prob(a), precision));
+  if (format == "table") return table(rows, "P(true)");
+  std::string out;
+  for (const auto& r : rows) out += r.first + " " + r.second + "\n";
+  return out;
+}
+
+std::string format_map(const std::vector<ReportedAtom>& atoms, const engine::MapResult& result,
+                       const std::string& format, const RunInfo& info) {
+  auto value = [&](const ReportedAtom& a) { return result.state[a.atom] != 0; };
+  if (format == "json") {
+    nlohmann::ordered_json state = nlohmann::ordered_json::object();
+    for (const ReportedAtom& a : atoms) state[a.name] = value(a);
+    nlohmann::ordered_json j;
+    j["method"] = "map";
+    j["state"] = state;
+    j["cost"] = result.cost;
+    j["hard_violations"] = result.hard_violations;
+    j["flips"] = result.flips;
+    j["seconds"] = result.seconds;
+    j["stopped_early"] = result.stopped_early;
+    j["message"] = result.message;
+    j["network"] = run_json(info);
+    return j.dump(2) + "\n";
+  }
+  std::vector<std::pair<std::string, std::string>> rows;
+  for (const ReportedAtom& a : atoms) rows.emplace_back(a.name, value(a) ? "true" : "false");
+  std::string out = format == "table" ? table(rows, "MAP") : std::string{};
+  if (format != "table") {
+    for (const auto& r : rows) out += r.first + " " + r.second + "\n";
+  }
+  out += fmt::format(
+      "// cost {:.6g} (sum of weights of violated soft ground formulas), {} hard "
+      "ground formulas violated\n",
+      result.cost, result.hard_violations);
+  return out;
+}
+
+}  // namespace ksmc::cli
