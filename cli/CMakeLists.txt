@@ -6,6 +6,7 @@ add_library(ksmc_cli STATIC
   check_command.cpp
   ground_command.cpp
   infer_command.cpp
+  infer_output.cpp
   scene_command.cpp
   evidence_flags.cpp
   scene_analyze_command.cpp
