@@ -6,3 +6,12 @@ target_link_libraries(bench_ground PRIVATE ksmc_ground ksmc_model ksmc::grammar 
 target_compile_definitions(bench_ground PRIVATE
   KSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   KSMC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# Inference benchmarks. Run: build-NAME/bench/engine/bench_infer
+add_executable(bench_infer infer_bench.cpp)
+ksmc_target_defaults(bench_infer)
+target_link_libraries(bench_infer PRIVATE ksmc_infer ksmc_ground ksmc_model ksmc::grammar
+                      benchmark::benchmark)
+target_compile_definitions(bench_infer PRIVATE
+  KSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  KSMC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
