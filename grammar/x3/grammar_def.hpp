@@ -449,9 +449,10 @@ auto const set_call = [](auto& ctx) {
   _val(ctx) = std::move(e);
 };
 auto const pass_expr = [](auto& ctx) { _val(ctx) = std::move(_attr(ctx)); };
+// A number glued to identifier characters is a constant (`0_0_`, `8x`), not a weight.
 auto const factor_def =
-    nest[(pos >> weight_number)[set_number_expr] | (pos >> '-' >> factor)[set_neg] |
-         ('+' >> factor)[pass_expr] |
+    nest[(pos >> x3::lexeme[weight_number >> !id_char])[set_number_expr] |
+         (pos >> '-' >> factor)[set_neg] | ('+' >> factor)[pass_expr] |
          (pos >> x3::lexeme[function_sym >> !id_char] >> '(' >> (expr % ',') >> ')')[set_call] |
          ('(' >> expr >> ')')[pass_expr]];
 
@@ -491,7 +492,7 @@ auto const expr_step_def = (pos >> x3::char_("+-") >> product)[set_expr_step];
 auto const expr_def = (product >> *expr_step)[fold_expr];
 
 /// What may start a formula: decides that a leading expression was a weight.
-auto const formula_start = x3::char_("!*(\"?+") | id_start;
+auto const formula_start = x3::char_("!*(\"?+0-9") | id_start;
 auto const set_weight_part = [](auto& ctx) {
   auto& a = _attr(ctx);
   _val(ctx) = WeightPart{at_c<0>(a), at_c<1>(a), at_c<3>(a), std::move(at_c<2>(a))};

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "tests/grammar/parse_helpers.hpp"
 
 namespace ksmc::grammar {
@@ -33,6 +36,8 @@ const char* const kFormulas[] = {
     "s(\"quoted const\", 42)",
     "s(motherOf(x), y) => p(x)",
     "motherOf(x) = y",
+    "0_0 = x",  // fuzzer finding: a digit-led constant must not re-parse as a weight
+    "(8x = 9y)",
     "f(x) ^ !f(y) <=> (p(x) v (q(x) ^ r(y)))",
 };
 
@@ -95,6 +100,29 @@ TEST(Print, DbRoundTrip) {
   auto second = parse_db_text("b.db", printed, sm, d);
   ASSERT_FALSE(d.has_errors()) << d.render(sm);
   EXPECT_EQ(*second, *first);
+}
+
+/// Inputs the fuzzers found (tests/grammar/fuzz_regressions): the fuzzer's round-trip check.
+TEST(Print, FuzzRegressions) {
+  namespace fs = std::filesystem;
+  std::size_t n = 0;
+  for (const auto& e :
+       fs::directory_iterator(fs::path(KSMC_SOURCE_DIR) / "tests/grammar" / "fuzz_regressions")) {
+    std::ifstream in(e.path(), std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    ++n;
+    for (Dialect d : {Dialect::Alchemy, Dialect::Pracmln}) {
+      auto first = parse_mln(text, d);
+      if (first.diags.has_errors()) continue;
+      const std::string printed = print_mln(first.file);
+      for (Dialect d2 : {Dialect::Alchemy, Dialect::Pracmln}) {
+        auto second = parse_mln(printed, d2);
+        EXPECT_FALSE(second.diags.has_errors()) << e.path() << "\n" << second.rendered;
+        EXPECT_EQ(second.file, first.file) << e.path() << " printed as:\n" << printed;
+      }
+    }
+  }
+  EXPECT_GT(n, 0u);
 }
 
 TEST(Print, TermsAndExprs) {
