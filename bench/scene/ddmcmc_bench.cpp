@@ -50,8 +50,10 @@ void BM_DdmcmcIteration(benchmark::State& state) {
     auto r = run_ddmcmc(s, lik, prior, opt);
     benchmark::DoNotOptimize(r.best.log_likelihood);
   }
-  state.counters["ms_per_iteration"] = benchmark::Counter(
-      1e3 / static_cast<double>(opt.iterations),
+  // Seconds per MH iteration: the chain's time divided by its iterations (printed with SI
+  // prefixes, e.g. 78u = 78 microseconds).
+  state.counters["per_mh_iteration"] = benchmark::Counter(
+      static_cast<double>(opt.iterations),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_DdmcmcIteration)
