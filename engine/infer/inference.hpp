@@ -71,9 +71,11 @@ struct McSatOptions {
   /// Probability that an SA move flips a random atom together with another atom of one of its
   /// clauses (outside mutex blocks) instead of alone.
   double pair_probability = 0.3;
-  /// SampleSAT moves per sample; 0 = automatic: flips_per_atom * (sampled atoms), at least 100.
+  /// SampleSAT moves per sample; 0 = automatic: flips_per_atom * (sampled atoms), at least 10 (more
+  /// flips per sample barely changed the error per sample on the test models; see
+  /// tests/engine/infer).
   std::uint32_t max_flips = 0;
-  double flips_per_atom = 4.0;  ///< used when max_flips = 0
+  double flips_per_atom = 1.0;  ///< used when max_flips = 0
   /// WalkSAT moves allowed to find the initial state satisfying the hard features, per try
   /// (0 = 100 * clauses, at least 100,000); 10 tries from fresh random states.
   std::uint64_t init_flips = 0;

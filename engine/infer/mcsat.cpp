@@ -48,8 +48,8 @@ class McSatChain final : public Chain {
         options.max_flips > 0
             ? options.max_flips
             : std::max<std::uint64_t>(
-                  100, static_cast<std::uint64_t>(std::ceil(
-                           options.flips_per_atom * static_cast<double>(plan.atoms.size()))));
+                  10, static_cast<std::uint64_t>(std::ceil(
+                          options.flips_per_atom * static_cast<double>(plan.atoms.size()))));
     HardInitOptions init;
     init.flips = options.init_flips;
     init.noise = options.walksat_noise;

@@ -116,7 +116,8 @@ TEST(McSat, GridAndStrongChain) {
   o.sampler.samples = 30000;  // attractive couplings: MC-SAT mixes slower than Gibbs here
   EXPECT_LT(max_error(grid, infer_mcsat(grid, o)), kTolerance);
   GroundNetwork chain = strong_chain_network();
-  EXPECT_LT(max_error(chain, infer_mcsat(chain, sampled())), kTolerance);
+  o.sampler.samples = 30000;  // near-deterministic implications (w = 4): slow mixing
+  EXPECT_LT(max_error(chain, infer_mcsat(chain, o)), kTolerance);
 }
 
 TEST(McSat, RandomNetworks) {
