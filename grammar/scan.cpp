@@ -150,8 +150,6 @@ std::size_t ident_tail(std::string_view s, std::size_t k, std::size_t end) {
 
 std::string blank_comments(std::string_view text, std::vector<ScanError>& errors) {
   std::string out(text);
-  // A UTF-8 byte order mark is not part of the first token.
-  if (out.compare(0, 3, "\xEF\xBB\xBF") == 0) out.replace(0, 3, "   ");
   bool quoted = false;
   std::size_t i = 0;
   while (i < out.size()) {
@@ -162,6 +160,13 @@ std::string blank_comments(std::string_view text, std::vector<ScanError>& errors
       continue;
     }
     if (c == '"') quoted = !quoted;
+    // A UTF-8 byte order mark (U+FEFF) outside a string is white space, wherever it is (a
+    // fuzzer finding: one inside the file became part of the next identifier).
+    if (!quoted && out.compare(i, 3, "\xEF\xBB\xBF") == 0) {
+      out.replace(i, 3, "   ");
+      i += 3;
+      continue;
+    }
     if (!quoted && c == '/' && i + 1 < out.size() && out[i + 1] == '/') {
       while (i < out.size() && out[i] != '\n') out[i++] = ' ';
       continue;

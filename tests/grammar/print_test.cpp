@@ -111,6 +111,17 @@ TEST(Print, FuzzRegressions) {
     std::ifstream in(e.path(), std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), {});
     ++n;
+    if (e.path().extension() == ".db") {
+      SourceManager sm;
+      Diagnostics d;
+      auto first = parse_db_text("a.db", text, sm, d);
+      if (d.has_errors()) continue;
+      Diagnostics d2;
+      auto second = parse_db_text("b.db", print_db(*first), sm, d2);
+      EXPECT_FALSE(d2.has_errors()) << e.path() << "\n" << d2.render(sm);
+      EXPECT_TRUE(*second == *first) << e.path() << " printed as:\n" << print_db(*first);
+      continue;
+    }
     for (Dialect d : {Dialect::Alchemy, Dialect::Pracmln}) {
       auto first = parse_mln(text, d);
       if (first.diags.has_errors()) continue;

@@ -25,6 +25,12 @@ TEST(Scan, BlankCommentsKeepsOffsets) {
   EXPECT_EQ(out, "a     \nb     \n     c \"//q\"\n");
 }
 
+TEST(Scan, ByteOrderMarksAreWhiteSpace) {
+  std::vector<ScanError> errors;
+  EXPECT_EQ(blank_comments("\xEF\xBB\xBFp(t)\n\xEF\xBB\xBFq \"\xEF\xBB\xBF\"", errors),
+            "   p(t)\n   q \"\xEF\xBB\xBF\"");
+}
+
 TEST(Scan, UnterminatedBlockComment) {
   std::vector<ScanError> errors;
   std::string out = blank_comments("a\n  /* x\ny", errors);
