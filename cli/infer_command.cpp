@@ -221,8 +221,9 @@ int run_infer(const InferArgs& args) {
       if (r.stopped_early) std::cerr << "ksmc infer: note: " << r.message << '\n';
       if (!r.converged) {
         std::cerr << fmt::format(
-            "ksmc infer: warning: chains disagree (R-hat {:.3f} >= 1.1); "
-            "the marginals may be wrong, draw more samples\n",
+            "ksmc infer: warning: chains disagree (R-hat {:.3f} >= 1.1): the marginals are "
+            "unreliable; draw more samples, or use --method mcsat when hard formulas cut the "
+            "states apart\n",
             r.rhat);
       }
     }
