@@ -182,12 +182,17 @@ Move SatState::random_move(std::uint32_t x, Rng& rng) const {
 Move SatState::pair_move(std::uint32_t x, Rng& rng) const {
   // The pair is drawn from the static clause structure only, so proposing {x, y} from a state
   // and from the state with both flipped has the same probability: a symmetric proposal.
+  // Atoms in many clauses (Smokes(x) with every Friends(x, y)) are left out of pair moves: their
+  // deltas are expensive and the barriers pair moves cross are between atoms of small clauses.
+  // Also a property of the static structure, so the proposal stays symmetric.
+  constexpr std::size_t kMaxPairDegree = 64;
   if (net_->atom_block(make_id<AtomId>(x)) != GroundNetwork::kNoBlock) return {};
   auto oc = occ(x);
-  if (oc.empty()) return {};
+  if (oc.empty() || oc.size() > kMaxPairDegree) return {};
   auto lits = net_->clause(oc[rng.below(static_cast<std::uint32_t>(oc.size()))].clause);
   const std::uint32_t y = index(lits[rng.below(static_cast<std::uint32_t>(lits.size()))].atom());
   if (y == x || net_->atom_block(make_id<AtomId>(y)) != GroundNetwork::kNoBlock) return {};
+  if (occ(y).size() > kMaxPairDegree) return {};
   return {x, y};
 }
 
