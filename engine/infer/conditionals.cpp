@@ -7,15 +7,12 @@
 namespace ksmc::engine::infer_detail {
 
 double flip_probability(WorldState& state, std::uint32_t x) {
-  const double s0 = state.score();
-  const std::uint64_t h0 = state.hard_violations();
-  state.flip(x);
-  const double s1 = state.score();
-  const std::uint64_t h1 = state.hard_violations();
-  state.flip(x);
-  if (h1 > h0) return 0.0;
-  if (h1 < h0) return 1.0;
-  return 1.0 / (1.0 + std::exp(s0 - s1));
+  double ds = 0;
+  std::int64_t dh = 0;
+  state.flip_delta(x, ds, dh);
+  if (dh > 0) return 0.0;
+  if (dh < 0) return 1.0;
+  return 1.0 / (1.0 + std::exp(-ds));
 }
 
 std::size_t block_distribution(WorldState& state, std::uint32_t b, std::vector<double>& weights) {

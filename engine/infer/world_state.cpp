@@ -136,4 +136,56 @@ void WorldState::flip(std::uint32_t atom) {
   }
 }
 
+void WorldState::flip_delta(std::uint32_t atom, double& dscore, std::int64_t& dhard) const {
+  dscore = 0;
+  dhard = 0;
+  const bool now = values_[atom] == 0;
+  std::uint32_t cur_f = kNone, cur_c = kNone;
+  int dfeat = 0;  // change of satisfied clauses of cur_f
+  int dlits = 0;  // change of true literals of cur_c
+  auto close_clause = [&] {
+    if (cur_c == kNone) return;
+    const auto before = static_cast<int>(ntrue_[cur_c]);
+    dfeat += (before + dlits > 0 ? 1 : 0) - (before > 0 ? 1 : 0);
+    cur_c = kNone;
+    dlits = 0;
+  };
+  auto close_feature = [&] {
+    close_clause();
+    if (cur_f == kNone || dfeat == 0) {
+      cur_f = kNone;
+      dfeat = 0;
+      return;
+    }
+    const bool was = sat_clauses_[cur_f] == num_clauses_[cur_f];
+    const bool will =
+        static_cast<int>(sat_clauses_[cur_f]) + dfeat == static_cast<int>(num_clauses_[cur_f]);
+    if (was != will) {
+      const GroundFeature& feat = net_->feature(cur_f);
+      if (feat.hard) {
+        dhard += will ? -1 : 1;
+      } else {
+        dscore += will ? feat.weight : -feat.weight;
+      }
+    }
+    cur_f = kNone;
+    dfeat = 0;
+  };
+  for (std::uint32_t e : occ_.of(atom)) {
+    const std::uint32_t c = e >> 1;
+    if (c != cur_c) {
+      const std::uint32_t f = net_->clause_feature(c);
+      if (f != cur_f) {
+        close_feature();
+        cur_f = f;
+      } else {
+        close_clause();
+      }
+      cur_c = c;
+    }
+    dlits += (now != ((e & 1u) != 0)) ? 1 : -1;
+  }
+  close_feature();
+}
+
 }  // namespace ksmc::engine::infer_detail

@@ -41,6 +41,10 @@ class WorldState {
   /// Flips one atom (blocks are the caller's business: see block_true()).
   void flip(std::uint32_t atom);
 
+  /// The change of score() and of hard_violations() that flip(atom) would make, without making
+  /// it. Relies on occurrences being ordered by clause and clauses grouped by feature.
+  void flip_delta(std::uint32_t atom, double& dscore, std::int64_t& dhard) const;
+
   /// Sum of the weights of the satisfied soft features.
   [[nodiscard]] double score() const { return score_; }
   /// Sum of the weights of all soft features.

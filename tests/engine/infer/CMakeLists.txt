@@ -1,4 +1,4 @@
-ksmc_add_test(infer_exact_test SOURCES exact_test.cpp LIBS ksmc_infer)
+ksmc_add_test(infer_exact_test SOURCES exact_test.cpp world_state_test.cpp LIBS ksmc_infer)
 ksmc_add_test(infer_samplers_test SOURCES mcsat_test.cpp gibbs_test.cpp LIBS ksmc_infer)
 ksmc_add_test(infer_maxwalksat_test SOURCES maxwalksat_test.cpp LIBS ksmc_infer)
 ksmc_add_test(infer_chains_test SOURCES chains_test.cpp options_test.cpp LIBS ksmc_infer)
