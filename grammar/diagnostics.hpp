@@ -1,6 +1,6 @@
 #pragma once
-/// Diagnostics as values (Soufflé-style): collected, sorted, capped, rendered to text by the caller.
-/// Library code never prints: it adds diagnostics here and the CLI renders them to stderr.
+/// Diagnostics as values (Soufflé-style): collected, sorted, capped, rendered to text by the
+/// caller. Library code never prints: it adds diagnostics here and the CLI renders them to stderr.
 
 #include <cstddef>
 #include <set>
