@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
 # The test command (README, and what .ci/run calls): installs what is missing, builds everything,
-# checks formatting, and runs every test through ctest.
+# checks formatting, runs every test through ctest, then a short bounded fuzz run of the parsers.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/setup.sh"
 "$root/scripts/build.sh"
 "$root/scripts/check_format.sh"
 ctest --test-dir "${KSMC_BUILD_DIR:-$root/build}" -j "${KSMC_JOBS:-$(nproc)}" --output-on-failure
+# libFuzzer on the .mln and .db parsers (clang, ASan+UBSan), 10 s each; KSMC_FUZZ_SECONDS=0 skips.
+fuzz_seconds=${KSMC_FUZZ_SECONDS:-10}
+if [ "$fuzz_seconds" -gt 0 ]; then
+  "$root/scripts/fuzz.sh" "$fuzz_seconds"
+fi
