@@ -3,18 +3,16 @@
 // per formula, components, time and memory per phase) or dump the network.
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/ground_setup.hpp"
+#include "cli/load.hpp"
 #include "engine/ground/dump.hpp"
 #include "engine/ground/grounder.hpp"
 #include "engine/model/model_text.hpp"
-#include "engine/model/normal_form.hpp"
 #include "fmt/format.h"
-#include "grammar/parse.hpp"
 
 #include <sys/resource.h>
 
@@ -46,22 +44,6 @@ double peak_mb() {
   struct rusage ru {};
   getrusage(RUSAGE_SELF, &ru);
   return static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
-}
-
-/// Resolves `--cw`/`--ow` names; unknown names are errors.
-bool resolve_names(const engine::Model& m, const std::vector<std::string>& names, const char* flag,
-                   std::vector<engine::PredId>& out) {
-  bool ok = true;
-  for (const std::string& n : names) {
-    auto p = m.find_predicate(n);
-    if (!p) {
-      std::cerr << fmt::format("ksmc ground: error: {}: unknown predicate {}\n", flag, n);
-      ok = false;
-    } else {
-      out.push_back(*p);
-    }
-  }
-  return ok;
 }
 
 std::string stats_text(const grammar::SourceManager& sources, const engine::Model& m,
@@ -109,75 +91,31 @@ int run_ground(const GroundArgs& args) {
     print_diagnostics(diags, sources);
     return kBadInput;
   };
-  grammar::ParseOptions popt;
-  popt.dialect = args.dialect == "pracmln" ? grammar::Dialect::Pracmln : grammar::Dialect::Alchemy;
-  // Parse and build as cli/load.hpp does, timed separately.
-  const auto t0 = std::chrono::steady_clock::now();
-  auto mln = grammar::parse_mln_file(args.model, sources, diags, popt);
-  if (!mln) {
-    if (!diags.has_errors()) std::cerr << "ksmc ground: cannot read " << args.model << '\n';
-    return fail();
-  }
-  std::vector<grammar::ast::DbFile> dbs;
-  for (const std::string& path : args.evidence) {
-    auto db = grammar::parse_db_file(path, sources, diags);
-    if (!db) {
-      if (!diags.has_errors()) std::cerr << "ksmc ground: cannot read " << path << '\n';
-      return fail();
-    }
-    dbs.push_back(std::move(*db));
-  }
-  if (diags.has_errors()) return fail();
-  const double t_parse = seconds_since(t0);
+  LoadRequest request;
+  request.model_path = args.model;
+  request.evidence_paths = args.evidence;
+  request.parse.dialect =
+      args.dialect == "pracmln" ? grammar::Dialect::Pracmln : grammar::Dialect::Alchemy;
+  auto loaded = load_model(request, sources, diags);
+  if (!loaded) return fail();
+  const double t_parse = loaded->parse_seconds;
+  const double t_model = loaded->build_seconds;
   const auto t1 = std::chrono::steady_clock::now();
-  auto built = engine::build_model(*mln, dbs, diags);
-  if (!built || diags.has_errors()) return fail();
-  // One world: the databases of all evidence files together (several `---` databases in one
-  // file are separate worlds, for learning).
-  engine::Database db;
-  for (std::size_t i = 0; i < dbs.size(); ++i) {
-    if (dbs[i].databases.size() > 1) {
-      std::cerr << fmt::format(
-          "ksmc ground: error: not supported yet: grounding several databases at once ({} has "
-          "{}, separated by ---)\n",
-          args.evidence[i], dbs[i].databases.size());
-      return kBadInput;
-    }
-  }
-  for (engine::Database& d : built->databases) {
-    for (auto& a : d.atoms) db.atoms.push_back(std::move(a));
-    for (auto p : d.declared_closed) db.declared_closed.push_back(p);
-  }
-  engine::Model model = args.weight_split == "clauses"
-                            ? engine::split_weights_over_clauses(built->model)
-                            : std::move(built->model);
-  std::vector<grammar::ast::QueryItem> items;
-  for (const std::string& q : args.query) {
-    auto parsed = grammar::parse_query_text("-q", q, sources, diags);
-    if (parsed) items.insert(items.end(), parsed->begin(), parsed->end());
-  }
-  for (const std::string& path : args.query_files) {
-    std::ifstream in(path);
-    if (!in) {
-      std::cerr << "ksmc ground: cannot read " << path << '\n';
-      return kBadInput;
-    }
-    std::stringstream text;
-    text << in.rdbuf();
-    auto parsed = grammar::parse_query_text(path, text.str(), sources, diags);
-    if (parsed) items.insert(items.end(), parsed->begin(), parsed->end());
-  }
-  if (diags.has_errors()) return fail();
-  auto query = engine::resolve_query(model, items, diags);
-  engine::GroundOptions options;
-  options.max_ground = args.max_ground;
-  options.include_unconstrained_query_atoms = !args.no_unconstrained_query;
-  bool names_ok = resolve_names(model, args.cw, "--cw", options.closed_world);
-  names_ok = resolve_names(model, args.ow, "--ow", options.open_world) && names_ok;
-  if (!query || !names_ok || diags.has_errors()) return fail();
-  const double t_build = seconds_since(t1);
+  GroundSetupRequest setup_request;
+  setup_request.evidence_paths = args.evidence;
+  setup_request.query = args.query;
+  setup_request.query_files = args.query_files;
+  setup_request.weight_split_clauses = args.weight_split == "clauses";
+  setup_request.closed_world = args.cw;
+  setup_request.open_world = args.ow;
+  setup_request.max_ground = args.max_ground;
+  auto setup = prepare_grounding(std::move(*loaded), setup_request, sources, diags);
+  if (!setup) return fail();
+  setup->options.include_unconstrained_query_atoms = !args.no_unconstrained_query;
+  const double t_build = t_model + seconds_since(t1);
+  const engine::Model& model = setup->model;
 
-  auto net = engine::ground(model, db, *query, options, diags);
+  auto net = engine::ground(model, setup->world, setup->query, setup->options, diags);
   print_diagnostics(diags, sources);
   if (!net || diags.has_errors()) return kBadInput;
 

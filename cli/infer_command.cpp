@@ -7,18 +7,16 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
-#include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/ground_setup.hpp"
 #include "cli/infer_output.hpp"
 #include "cli/load.hpp"
 #include "engine/ground/grounder.hpp"
 #include "engine/infer/inference.hpp"
-#include "engine/model/normal_form.hpp"
 #include "fmt/format.h"
 #include "grammar/parse.hpp"
 
@@ -45,20 +43,6 @@ struct InferArgs {
   std::uint64_t max_ground = engine::GroundOptions{}.max_ground;
   WarningFlags warnings;
 };
-
-bool resolve_names(const engine::Model& m, const std::vector<std::string>& names, const char* flag,
-                   std::vector<engine::PredId>& out, grammar::Diagnostics& diags) {
-  bool ok = true;
-  for (const std::string& n : names) {
-    if (auto p = m.find_predicate(n)) {
-      out.push_back(*p);
-    } else {
-      diags.error(grammar::SourceLoc{}, fmt::format("{}: unknown predicate {}", flag, n));
-      ok = false;
-    }
-  }
-  return ok;
-}
 
 // Progress on stderr, only on a terminal; calls come serialized from the sampler.
 class Progress {
@@ -98,61 +82,25 @@ int run_infer(const InferArgs& args) {
   request.parse.dialect =
       args.dialect == "pracmln" ? grammar::Dialect::Pracmln : grammar::Dialect::Alchemy;
   auto loaded = load_model(request, sources, diags);
-  if (!loaded) {
-    if (!diags.has_errors()) std::cerr << "ksmc infer: error: cannot read the model or evidence\n";
-    return fail();
-  }
-  // One world: the databases of all evidence files together.
-  engine::Database db;
-  for (std::size_t i = 0; i < loaded->evidence.size(); ++i) {
-    if (loaded->evidence[i].databases.size() > 1) {
-      diags.error(grammar::SourceLoc{},
-                  fmt::format("not supported yet: inference with several databases at once ({} "
-                              "has {}; they are separate worlds, for learning)",
-                              args.evidence[i], loaded->evidence[i].databases.size()));
-      return fail();
-    }
-  }
-  for (engine::Database& d : loaded->built.databases) {
-    for (auto& a : d.atoms) db.atoms.push_back(std::move(a));
-    for (auto p : d.declared_closed) db.declared_closed.push_back(p);
-  }
-  engine::Model model = args.weight_split == "clauses"
-                            ? engine::split_weights_over_clauses(loaded->built.model)
-                            : std::move(loaded->built.model);
-
-  std::vector<grammar::ast::QueryItem> items;
-  for (const std::string& q : args.query) {
-    if (auto parsed = grammar::parse_query_text("-q", q, sources, diags)) {
-      items.insert(items.end(), parsed->begin(), parsed->end());
-    }
-  }
-  for (const std::string& path : args.query_files) {
-    std::ifstream in(path);
-    if (!in) {
-      std::cerr << "ksmc infer: error: cannot read query file " << path << '\n';
-      return kBadInput;
-    }
-    std::stringstream text;
-    text << in.rdbuf();
-    if (auto parsed = grammar::parse_query_text(path, text.str(), sources, diags)) {
-      items.insert(items.end(), parsed->begin(), parsed->end());
-    }
-  }
-  if (diags.has_errors()) return fail();
-  if (items.empty()) {
+  if (!loaded) return fail();
+  GroundSetupRequest setup_request;
+  setup_request.evidence_paths = args.evidence;
+  setup_request.query = args.query;
+  setup_request.query_files = args.query_files;
+  setup_request.weight_split_clauses = args.weight_split == "clauses";
+  setup_request.closed_world = args.cw;
+  setup_request.open_world = args.ow;
+  setup_request.max_ground = args.max_ground;
+  auto setup = prepare_grounding(std::move(*loaded), setup_request, sources, diags);
+  if (!setup) return fail();
+  if (setup->query_items == 0) {
     std::cerr << "ksmc infer: error: no query: give -q PREDICATES/ATOMS or --query-file FILE\n";
     return kBadInput;
   }
-  auto query = engine::resolve_query(model, items, diags);
-  engine::GroundOptions gopt;
-  gopt.max_ground = args.max_ground;
-  bool names_ok = resolve_names(model, args.cw, "--cw", gopt.closed_world, diags);
-  names_ok = resolve_names(model, args.ow, "--ow", gopt.open_world, diags) && names_ok;
-  if (!query || !names_ok || diags.has_errors()) return fail();
+  const engine::Model& model = setup->model;
 
   const auto t_ground = std::chrono::steady_clock::now();
-  auto net = engine::ground(model, db, *query, gopt, diags);
+  auto net = engine::ground(model, setup->world, setup->query, setup->options, diags);
   print_diagnostics(diags, sources);
   if (!net || diags.has_errors()) return kBadInput;
   RunInfo info;

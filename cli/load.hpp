@@ -25,9 +25,12 @@ struct Loaded {
   grammar::ast::MlnFile mln;
   std::vector<grammar::ast::DbFile> evidence;
   engine::BuiltModel built;
+  double parse_seconds = 0;  ///< reading and parsing every file
+  double build_seconds = 0;  ///< building and checking the model
 };
 
-/// Parses and builds. Returns nullopt when anything failed (diagnostics in diags).
+/// Parses and builds. Returns nullopt when anything failed (diagnostics in diags; a file that
+/// cannot be read is an error naming it).
 std::optional<Loaded> load_model(const LoadRequest& request, grammar::SourceManager& sources,
                                  grammar::Diagnostics& diags);
 

@@ -63,8 +63,9 @@ void render_snippet(const SourceManager& sources, SourceLoc loc, std::string& ou
 std::string Diagnostics::render(const SourceManager& sources) const {
   std::string out;
   for (const Diagnostic& d : sorted()) {
-    out += format_location(sources, d.loc);
-    out += d.severity == Severity::Error ? ": error: " : ": warning: ";
+    // A diagnostic without a location (e.g. about a command-line flag) names no file.
+    if (d.loc.valid()) out += format_location(sources, d.loc) + ": ";
+    out += d.severity == Severity::Error ? "error: " : "warning: ";
     out += d.message;
     if (!d.warning_name.empty() && d.severity == Severity::Warning) {
       out += " [-W" + d.warning_name + "]";
@@ -72,7 +73,9 @@ std::string Diagnostics::render(const SourceManager& sources) const {
     out += '\n';
     render_snippet(sources, d.loc, out);
     for (const DiagnosticNote& n : d.notes) {
-      out += n.loc.file < sources.size() ? format_location(sources, n.loc) + ": note: " : "note: ";
+      out += n.loc.valid() && n.loc.file < sources.size()
+                 ? format_location(sources, n.loc) + ": note: "
+                 : "note: ";
       out += n.message + '\n';
       render_snippet(sources, n.loc, out);
     }

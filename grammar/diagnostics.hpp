@@ -56,7 +56,7 @@ class Diagnostics {
   /// Kept diagnostics sorted by (file, line, col), errors and warnings interleaved by position.
   [[nodiscard]] std::vector<Diagnostic> sorted() const;
   /// Renders every kept diagnostic as
-  ///   file:line:col: error: message
+  ///   file:line:col: error: message     (or `error: message` when it has no location)
   ///     <source line>
   ///     <caret>
   ///   file:line:col: note: ...
