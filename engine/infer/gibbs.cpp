@@ -21,11 +21,12 @@ using namespace infer_detail;
 
 class GibbsChain final : public Chain {
  public:
-  GibbsChain(const GroundNetwork& net, const SamplingPlan& plan, std::uint64_t seed)
+  GibbsChain(const GroundNetwork& net, const SamplingPlan& plan, std::uint64_t seed,
+             const HardInitOptions& init)
       : net_(&net), state_(net), rng_(seed), cur_(net.num_atoms(), 0.0) {
     {
       SatState sat(net);
-      init_hard_satisfying(sat, net, rng_, plan.atoms, plan.features, {});
+      init_hard_satisfying(sat, net, rng_, plan.atoms, plan.features, init);
       state_.assign(sat.values());
     }
     std::vector<std::uint8_t> block_seen(net.num_blocks(), 0);
@@ -101,10 +102,13 @@ InferenceResult infer_gibbs(const GroundNetwork& net, const GibbsOptions& option
   if (plan.atoms.empty()) {
     result.message = "every connected component solved exactly; no sampling needed";
   } else {
+    HardInitOptions init;
+    init.cancel = options.sampler.cancel;
+    init.max_seconds = options.sampler.max_seconds;
     SamplingOutcome out =
         run_chains(options.sampler, net.num_atoms(), plan.atoms, plan.query_atoms,
                    [&](std::uint32_t, std::uint64_t seed) -> std::unique_ptr<Chain> {
-                     return std::make_unique<GibbsChain>(net, plan, seed);
+                     return std::make_unique<GibbsChain>(net, plan, seed, init);
                    });
     for (std::uint32_t a : plan.atoms) result.marginals[a] = out.mean[a];
     result.samples = out.samples;

@@ -1,6 +1,7 @@
 #include "engine/infer/hard_init.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <string>
 
 #include "engine/infer/inference.hpp"
@@ -14,15 +15,37 @@ void init_hard_satisfying(SatState& sat, const GroundNetwork& net, Rng& rng,
       options.flips > 0
           ? options.flips
           : std::max<std::uint64_t>(100'000, 100 * static_cast<std::uint64_t>(net.num_clauses()));
+  // WalkSAT resumes from the current state, so running it in chunks gives the same moves as one
+  // call while letting Ctrl-C and the time bound stop a long search.
+  constexpr std::uint64_t kChunk = 4096;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::uint64_t total = 0;
+  const auto check_stop = [&] {
+    const bool cancelled = options.cancel != nullptr && options.cancel->load();
+    const bool late = options.max_seconds > 0 &&
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >
+                          options.max_seconds;
+    if (cancelled || late) {
+      sat.clear_active();
+      throw InferenceError(std::string(cancelled ? "interrupted" : "time bound reached") +
+                           " while searching a state that satisfies every hard formula (after " +
+                           std::to_string(total) + " WalkSAT flips)");
+    }
+  };
   for (std::uint32_t t = 0; t < options.tries; ++t) {
     sat.clear_active();
     sat.randomize_with_propagation(rng, atoms);
     for (std::uint32_t f : features) {
       if (net.feature(f).hard) sat.activate_feature(f);
     }
-    if (sat.solve(rng, flips, options.noise)) {
-      sat.clear_active();
-      return;
+    for (std::uint64_t done = 0; done < flips; done += kChunk) {
+      check_stop();
+      const std::uint64_t n = std::min(kChunk, flips - done);
+      total += n;
+      if (sat.solve(rng, n, options.noise)) {
+        sat.clear_active();
+        return;
+      }
     }
   }
   sat.clear_active();

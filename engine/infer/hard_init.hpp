@@ -3,6 +3,7 @@
 /// propagation over the hard clauses, then WalkSAT on the hard clauses (restarting from a fresh
 /// random state when a try runs out of flips).
 
+#include <atomic>
 #include <cstdint>
 #include <span>
 
@@ -15,10 +16,13 @@ struct HardInitOptions {
   std::uint64_t flips = 0;  ///< WalkSAT moves per try; 0 = 100 * clauses, at least 100,000
   std::uint32_t tries = 10;
   double noise = 0.5;
+  const std::atomic<bool>* cancel = nullptr;  ///< stop (throw) when set; may be null
+  double max_seconds = 0;                     ///< stop (throw) after this long; 0 = no bound
 };
 
 /// Leaves `sat` in a state satisfying the hard features among `features` (atoms outside `atoms`
-/// keep their values) with no clause active. Throws InferenceError if none is found.
+/// keep their values) with no clause active. Throws InferenceError if none is found, or when
+/// `cancel` is set or `max_seconds` passes first (checked every few thousand flips).
 void init_hard_satisfying(SatState& sat, const GroundNetwork& net, Rng& rng,
                           std::span<const std::uint32_t> atoms,
                           std::span<const std::uint32_t> features, const HardInitOptions& options);

@@ -89,7 +89,10 @@ MapResult infer_map(const GroundNetwork& net, const MaxWalkSatOptions& options) 
     {
       SatState sat(net);
       try {
-        init_hard_satisfying(sat, net, rng, atoms, features, {});
+        HardInitOptions init;
+        init.cancel = options.cancel;
+        init.max_seconds = options.max_seconds;
+        init_hard_satisfying(sat, net, rng, atoms, features, init);
       } catch (const InferenceError&) {
         // No hard-satisfying start found: search from the random state anyway and report the
         // remaining hard violations.

@@ -53,6 +53,8 @@ class McSatChain final : public Chain {
     HardInitOptions init;
     init.flips = options.init_flips;
     init.noise = options.walksat_noise;
+    init.cancel = options.sampler.cancel;
+    init.max_seconds = options.sampler.max_seconds;
     init_hard_satisfying(sat_, net, rng_, plan.atoms, plan.features, init);
     if (rao_blackwell_) {
       world_ = std::make_unique<WorldState>(net);

@@ -157,3 +157,60 @@ TEST(McSat, UnsatisfiableHardFormulasThrow) {
 
 }  // namespace
 }  // namespace ksmc::engine
+
+namespace ksmc::engine {
+namespace {
+
+// Contradictory hard clauses: the search for a hard-satisfying start can never succeed, so only
+// the cancel flag or the time bound can end it early (rc1000's prog.mln took minutes there).
+GroundNetwork contradictory_hard_network() {
+  GroundNetwork net;
+  auto a = add_atoms(net, 3);
+  hard(net, {{pos(a[0])}, {neg(a[0]), pos(a[1])}});
+  hard(net, {{neg(a[1])}});
+  soft(net, 1.0, {{pos(a[2]), pos(a[0])}});
+  net.finalize();
+  return net;
+}
+
+TEST(McSat, CancelStopsTheHardStartSearch) {
+  GroundNetwork net = contradictory_hard_network();
+  std::atomic<bool> cancel{true};
+  McSatOptions o;
+  o.sampler.exact_below_bits = 0;
+  o.sampler.cancel = &cancel;
+  try {
+    infer_mcsat(net, o);
+    FAIL() << "expected InferenceError";
+  } catch (const InferenceError& e) {
+    EXPECT_NE(std::string(e.what()).find("interrupted while searching a state that satisfies"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(McSat, TimeBoundStopsTheHardStartSearch) {
+  GroundNetwork net = contradictory_hard_network();
+  McSatOptions o;
+  o.sampler.exact_below_bits = 0;
+  o.sampler.max_seconds = 1e-9;
+  try {
+    infer_mcsat(net, o);
+    FAIL() << "expected InferenceError";
+  } catch (const InferenceError& e) {
+    EXPECT_NE(std::string(e.what()).find("time bound reached while searching"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Gibbs, CancelStopsTheHardStartSearch) {
+  GroundNetwork net = contradictory_hard_network();
+  std::atomic<bool> cancel{true};
+  GibbsOptions o;
+  o.sampler.exact_below_bits = 0;
+  o.sampler.cancel = &cancel;
+  EXPECT_THROW(infer_gibbs(net, o), InferenceError);
+}
+
+}  // namespace
+}  // namespace ksmc::engine
