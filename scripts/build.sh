@@ -5,5 +5,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${KSMC_BUILD_DIR:-$root/build}
 jobs=${KSMC_JOBS:-$(nproc)}
 mkdir -p "$build"
-cmake -S "$root" -B "$build" -G Ninja "$@" > "$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
+launcher=()
+if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+cmake -S "$root" -B "$build" -G Ninja "${launcher[@]}" "$@" > "$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j "$jobs"

@@ -18,6 +18,7 @@ packages=(
   libbenchmark-dev       # benchmarks
   clang clang-format clang-tidy libclang-rt-dev  # fuzzers, formatting, lint
   python3                # golden-test runner
+  ccache                 # compiler cache (build.sh uses it when present)
 )
 
 missing=()
