@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "scene/evidence.hpp"
+#include "scene/evidence/evidence.hpp"
 
 namespace CLI {
 class App;

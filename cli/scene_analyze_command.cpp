@@ -10,12 +10,12 @@
 #include "cli/commands.hpp"
 #include "cli/evidence_flags.hpp"
 #include "engine/infer/inference.hpp"
-#include "scene/analyze.hpp"
-#include "scene/graph_render.hpp"
-#include "scene/io.hpp"
-#include "scene/overlay.hpp"
-#include "scene/report.hpp"
-#include "scene/rules.hpp"
+#include "scene/analysis/analyze.hpp"
+#include "scene/evidence/rules.hpp"
+#include "scene/model/io.hpp"
+#include "scene/render/graph_render.hpp"
+#include "scene/render/overlay.hpp"
+#include "scene/render/report.hpp"
 
 namespace ksmc::cli {
 namespace {

@@ -10,8 +10,8 @@
 
 #include "cli/commands.hpp"
 #include "cli/evidence_flags.hpp"
-#include "scene/io.hpp"
-#include "scene/rules.hpp"
+#include "scene/evidence/rules.hpp"
+#include "scene/model/io.hpp"
 
 namespace ksmc::cli {
 namespace {

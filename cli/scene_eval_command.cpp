@@ -1,6 +1,7 @@
 // `ksmc scene eval DIR -r RULES.mln [--repeats R] [--format json] [--sweep KEY=v1,v2,...]`: runs
-// the scene analysis on every labelled scene of a folder and scores it (scene/eval.hpp); a sweep
-// regenerates `scene synth` scenes from their provenance at each noise level and plots the scores.
+// the scene analysis on every labelled scene of a folder and scores it (scene/datasets/eval.hpp); a
+// sweep regenerates `scene synth` scenes from their provenance at each noise level and plots the
+// scores.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -12,12 +13,12 @@
 
 #include "cli/commands.hpp"
 #include "cli/evidence_flags.hpp"
-#include "scene/eval.hpp"
-#include "scene/eval_report.hpp"
-#include "scene/io.hpp"
-#include "scene/plot.hpp"
-#include "scene/prior.hpp"
-#include "scene/synth.hpp"
+#include "scene/analysis/prior.hpp"
+#include "scene/datasets/eval.hpp"
+#include "scene/datasets/eval_report.hpp"
+#include "scene/datasets/synth.hpp"
+#include "scene/model/io.hpp"
+#include "scene/render/plot.hpp"
 
 namespace ksmc::cli {
 namespace {

@@ -1,5 +1,5 @@
 // `ksmc scene import-bop [SCENE_DIR] [--scene-gt F ...] --image ID -o OUT.scene.json`: one image
-// of a BOP scene as a scene file (scene/bop_import.hpp, docs/scene-import-bop.md).
+// of a BOP scene as a scene file (scene/datasets/bop_import.hpp, docs/scene-import-bop.md).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -8,8 +8,8 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "scene/bop_import.hpp"
-#include "scene/io.hpp"
+#include "scene/datasets/bop_import.hpp"
+#include "scene/model/io.hpp"
 
 namespace ksmc::cli {
 namespace {

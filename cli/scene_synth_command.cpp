@@ -1,6 +1,6 @@
 // `ksmc scene synth --count N --seed S -o DIR`: synthetic labelled table-top scenes
-// (scene/synth.hpp). All scenes are generated in memory, written into a temporary folder beside
-// DIR and renamed to DIR, so an error leaves nothing behind.
+// (scene/datasets/synth.hpp). All scenes are generated in memory, written into a temporary folder
+// beside DIR and renamed to DIR, so an error leaves nothing behind.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -11,8 +11,8 @@
 #include <random>
 
 #include "cli/commands.hpp"
-#include "scene/io.hpp"
-#include "scene/synth.hpp"
+#include "scene/datasets/synth.hpp"
+#include "scene/model/io.hpp"
 
 namespace ksmc::cli {
 namespace {

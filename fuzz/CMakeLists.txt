@@ -28,10 +28,12 @@ target_link_options(model_check_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})
 
 # The scene loader (and the evidence of what loads), for scene_json_fuzz. ksmc_scene is
 # instrumented so coverage guides the fuzzer through the JSON reader and the validation.
-target_compile_options(ksmc_scene PRIVATE -fsanitize=fuzzer-no-link,address,undefined
-                       -fno-omit-frame-pointer)
+foreach(lib ksmc_scene_model ksmc_scene_evidence)
+  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer)
+endforeach()
 add_executable(scene_json_fuzz scene_json_fuzz.cpp)
 ksmc_target_defaults(scene_json_fuzz)
-target_link_libraries(scene_json_fuzz PRIVATE ksmc::scene)
+target_link_libraries(scene_json_fuzz PRIVATE ksmc::scene_evidence)
 target_compile_options(scene_json_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})
 target_link_options(scene_json_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})

@@ -1,7 +1,7 @@
-// libFuzzer target for the scene loader (scene/io.hpp, SCENE_FORMAT.md): parsing never crashes
-// and every error names the file; a scene that loads writes to JSON that loads again to the same
-// objects and poses; its evidence (for up to 12 objects) has finite distances and no NaN in its
-// explanations.
+// libFuzzer target for the scene loader (scene/model/io.hpp, SCENE_FORMAT.md): parsing never
+// crashes and every error names the file; a scene that loads writes to JSON that loads again to the
+// same objects and poses; its evidence (for up to 12 objects) has finite distances and no NaN in
+// its explanations.
 
 #include <cmath>
 #include <cstddef>
@@ -9,8 +9,8 @@
 #include <string>
 
 #include "fuzz/fuzz_common.hpp"
-#include "scene/evidence.hpp"
-#include "scene/io.hpp"
+#include "scene/evidence/evidence.hpp"
+#include "scene/model/io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace ksmc::scene;

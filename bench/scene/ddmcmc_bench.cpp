@@ -3,8 +3,8 @@
 // under 2 ms, and the whole Fig. 1 analysis (marginals included) under 100 ms.
 #include <benchmark/benchmark.h>
 
-#include "scene/analyze.hpp"
-#include "scene/io.hpp"
+#include "scene/analysis/analyze.hpp"
+#include "scene/model/io.hpp"
 #include "tests/scene/synthetic_scene.hpp"
 
 namespace ksmc::scene {

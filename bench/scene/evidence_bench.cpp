@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <random>
 
-#include "scene/evidence.hpp"
-#include "scene/fcl_box.hpp"
-#include "scene/rules.hpp"
+#include "scene/evidence/evidence.hpp"
+#include "scene/evidence/fcl_box.hpp"
+#include "scene/evidence/rules.hpp"
 
 namespace ksmc::scene {
 namespace {

@@ -7,8 +7,8 @@
 #include <numbers>
 #include <random>
 
-#include "scene/camera.hpp"
-#include "scene/scene.hpp"
+#include "scene/model/camera.hpp"
+#include "scene/model/scene.hpp"
 
 namespace ksmc::scene::testing {
 

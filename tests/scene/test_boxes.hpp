@@ -4,7 +4,7 @@
 #include <Eigen/Geometry>
 #include <random>
 
-#include "scene/box.hpp"
+#include "scene/model/box.hpp"
 
 namespace ksmc::scene::testing {
 

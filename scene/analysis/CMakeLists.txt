@@ -1,0 +1,19 @@
+# scene/analysis: keypoint likelihood, PnP candidates, the MLN prior (exact and approximate),
+# the DDMCMC, query marginals, the scene graph and the analysis entry point.
+add_library(ksmc_scene_analysis
+  likelihood.cpp
+  pnp.cpp
+  prior.cpp
+  prior_elimination.cpp
+  prior_approx.cpp
+  evidence_key.cpp
+  ddmcmc.cpp
+  marginals.cpp
+  scene_graph.cpp
+  analyze.cpp
+)
+add_library(ksmc::scene_analysis ALIAS ksmc_scene_analysis)
+ksmc_target_defaults(ksmc_scene_analysis)
+target_link_libraries(ksmc_scene_analysis
+  PUBLIC ksmc::scene_evidence
+  PRIVATE opencv_core opencv_calib3d fmt::fmt)

@@ -1,0 +1,50 @@
+#include "scene/analysis/analyze.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+namespace ksmc::scene {
+
+std::string AnalyzeOptions::validate() const {
+  if (auto e = ddmcmc.validate(); !e.empty()) return "ddmcmc." + e;
+  if (auto e = likelihood.validate(); !e.empty()) return "likelihood." + e;
+  if (auto e = prior.validate(); !e.empty()) return "prior." + e;
+  if (auto e = marginals.validate(); !e.empty()) return "marginals." + e;
+  return {};
+}
+
+SceneAnalysis analyze_scene(const Scene& scene, const SceneModel& model,
+                            const AnalyzeOptions& options) {
+  if (auto e = options.validate(); !e.empty()) throw std::invalid_argument(e);
+  const auto t0 = std::chrono::steady_clock::now();
+  SceneAnalysis out;
+  const Likelihood likelihood(scene, options.likelihood);
+  MlnScenePrior prior(scene, model, options.prior);
+  DdmcmcOptions chain_options = options.ddmcmc;
+  chain_options.evidence = options.prior.evidence;
+  out.chain = run_ddmcmc(scene, likelihood, prior, chain_options);
+  out.prior_stats = prior.stats();
+  if (out.chain.cancelled) return out;  // Ctrl-C: the caller writes nothing
+  MarginalOptions marginals = options.marginals;
+  if (options.ddmcmc.deadline != std::chrono::steady_clock::time_point::max()) {
+    // The samplers of the final marginals get what is left of the time bound (at least 1 ms).
+    const double left = std::max(
+        1e-3,
+        std::chrono::duration<double>(options.ddmcmc.deadline - std::chrono::steady_clock::now())
+            .count());
+    marginals.mcsat.sampler.max_seconds = left;
+    marginals.gibbs.sampler.max_seconds = left;
+  }
+  if (out.chain.best.log_prior == -std::numeric_limits<double>::infinity())
+    throw PriorError("no pose hypothesis of the chain satisfies the hard rules: " +
+                     out.chain.best.violation);
+  out.marginals = infer_scene_marginals(model, out.chain.best.evidence, marginals);
+  if (out.chain.initial.log_prior > -std::numeric_limits<double>::infinity())
+    out.initial_marginals = infer_scene_marginals(model, out.chain.initial.evidence, marginals);
+  out.graph = build_scene_graph(scene, out.chain.best.evidence, out.marginals);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace ksmc::scene

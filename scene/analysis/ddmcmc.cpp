@@ -1,0 +1,401 @@
+#include "scene/analysis/ddmcmc.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "scene/analysis/pnp.hpp"
+#include "scene/model/box.hpp"
+
+namespace ksmc::scene {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Gaussian noise on a pose: rotation by exp(omega), omega ~ N(0, sr^2 I) (axis-angle, table
+/// frame, about the box centre), translation + N(0, st^2 I).
+Pose perturb(const Pose& pose, double sr, double st, std::mt19937_64& rng) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const Eigen::Vector3d omega(sr * n01(rng), sr * n01(rng), sr * n01(rng));
+  const Eigen::Vector3d dt(st * n01(rng), st * n01(rng), st * n01(rng));
+  Pose out = pose;
+  const double angle = omega.norm();
+  if (angle > 0)
+    out.linear() = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() * pose.linear();
+  out.translation() += dt;
+  return out;
+}
+
+/// The pose moved by a 6-vector x = (rotation vector, translation), as in perturb().
+Pose apply_delta(const Pose& pose, const Eigen::Matrix<double, 6, 1>& x) {
+  Pose out = pose;
+  const Eigen::Vector3d omega = x.head<3>();
+  const double angle = omega.norm();
+  if (angle > 0)
+    out.linear() = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() * pose.linear();
+  out.translation() += x.tail<3>();
+  return out;
+}
+
+/// Cholesky factor of the Laplace approximation's covariance of object i's keypoint likelihood
+/// at `mode`: the inverse of minus the Hessian of log p(D|pose) (central differences in the
+/// apply_delta parameters). nullopt when the Hessian is not negative definite.
+std::optional<Eigen::Matrix<double, 6, 6>> laplace_factor(const Likelihood& lik, std::size_t i,
+                                                          const Pose& mode) {
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  const Vec6 h = (Vec6() << 1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5).finished();
+  auto f = [&](const Vec6& x) { return lik.object_log_likelihood(i, apply_delta(mode, x)); };
+  Eigen::Matrix<double, 6, 6> H;
+  for (int a = 0; a < 6; ++a)
+    for (int b = a; b < 6; ++b) {
+      Vec6 ea = Vec6::Zero(), eb = Vec6::Zero();
+      ea(a) = h(a);
+      eb(b) = h(b);
+      H(a, b) = H(b, a) = (f(ea + eb) - f(ea - eb) - f(-ea + eb) + f(-ea - eb)) / (4 * h(a) * h(b));
+    }
+  if (!H.allFinite()) return std::nullopt;
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> info(-H);
+  if (info.info() != Eigen::Success) return std::nullopt;
+  const Eigen::Matrix<double, 6, 6> cov = info.solve(Eigen::Matrix<double, 6, 6>::Identity());
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> chol(cov);
+  if (chol.info() != Eigen::Success) return std::nullopt;
+  return Eigen::Matrix<double, 6, 6>(chol.matrixL());
+}
+
+Pose laplace_sample(const Pose& mode, const Eigen::Matrix<double, 6, 6>& L, std::mt19937_64& rng) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::Matrix<double, 6, 1> z;
+  for (int k = 0; k < 6; ++k) z(k) = n01(rng);
+  return apply_delta(mode, L * z);
+}
+
+/// The direction (table frame, unit, pointing up) in which the keypoints constrain an object's
+/// position least, with its standard deviation: the top eigenvector of the translation block of
+/// the Laplace covariance L L^T.
+struct WeakDirection {
+  Eigen::Vector3d dir = Eigen::Vector3d::UnitZ();
+  double sigma = 0;
+};
+WeakDirection weak_direction(const Eigen::Matrix<double, 6, 6>& L) {
+  const Eigen::Matrix<double, 6, 6> cov = L * L.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov.bottomRightCorner<3, 3>());
+  WeakDirection w;
+  w.dir = eig.eigenvectors().col(2);
+  if (w.dir.z() < 0) w.dir = -w.dir;
+  w.sigma = std::sqrt(std::max(0.0, eig.eigenvalues()(2)));
+  return w;
+}
+
+/// Lowest and highest z of a box in the table frame.
+std::pair<double, double> z_range(const Pose& pose, const Eigen::Vector3d& half) {
+  const double r = pose.linear().row(2).cwiseAbs().dot(half);
+  return {pose.translation().z() - r, pose.translation().z() + r};
+}
+
+/// The knowledge-driven candidate (paper's DDMCMC with the rules' view of support): object i
+/// slid along its weak direction until its lowest point rests on the table or on the top of a
+/// box below whose footprint holds its centre; nullopt when that needs more than 3 sigma or the
+/// weak direction is nearly horizontal.
+std::optional<Pose> snap_to_support(const Scene& scene, std::span<const Pose> poses, std::size_t i,
+                                    const WeakDirection& weak) {
+  if (weak.sigma <= 0 || weak.dir.z() < 0.2) return std::nullopt;
+  const Pose& p = poses[i];
+  const double bottom = z_range(p, scene.objects[i].half_extents).first;
+  double target = 0;  // the table top
+  for (std::size_t j = 0; j < poses.size(); ++j) {
+    if (j == i) continue;
+    const auto [lo, hi] = z_range(poses[j], scene.objects[j].half_extents);
+    (void)lo;
+    const Eigen::Vector3d local = poses[j].inverse() * p.translation();
+    const auto& h = scene.objects[j].half_extents;
+    const bool over = std::abs(local.x()) <= h.x() && std::abs(local.y()) <= h.y();
+    if (over && hi < p.translation().z() && hi > target) target = hi;
+  }
+  const double lambda = (target - bottom) / weak.dir.z();
+  if (std::abs(lambda) > 3 * weak.sigma || lambda == 0) return std::nullopt;
+  Pose out = p;
+  out.translation() += lambda * weak.dir;
+  return out;
+}
+
+/// True when body i + 1 (object i at `pose`) interpenetrates some other body.
+bool intersects_any(const Scene& scene, const std::vector<Box>& bodies, std::size_t i,
+                    const Pose& pose, const EvidenceOptions& ev) {
+  const Box b = Box::from_pose(pose, scene.objects[i].half_extents);
+  for (std::size_t k = 0; k < bodies.size(); ++k)
+    if (k != i + 1 && classify_pair(bodies[k], b, ev, false).intersect) return true;
+  return false;
+}
+
+/// Object i at `base` slid along its weak direction by the smallest shift (0.5 mm steps, both
+/// signs, within 3 sigma) after which its box interpenetrates no other body; nullopt when `base`
+/// interpenetrates nothing or no such shift exists.
+std::optional<Pose> resolve_intersections(const Scene& scene, std::span<const Pose> poses,
+                                          std::size_t i, const Pose& base,
+                                          const WeakDirection& weak, const EvidenceOptions& ev) {
+  if (weak.sigma <= 0) return std::nullopt;
+  const std::vector<Box> bodies = scene_bodies(scene, poses);
+  if (!intersects_any(scene, bodies, i, base, ev)) return std::nullopt;
+  constexpr double kStep = 0.0005;
+  const int steps = std::min(60, static_cast<int>(3 * weak.sigma / kStep));
+  for (int k = 1; k <= steps; ++k)
+    for (double sign : {1.0, -1.0}) {
+      Pose p = base;
+      p.translation() += sign * k * kStep * weak.dir;
+      if (!intersects_any(scene, bodies, i, p, ev)) return p;
+    }
+  return std::nullopt;
+}
+
+/// The pose turned by the smallest rotation (about the box centre) that makes its box axis
+/// closest to the table's z axis exactly vertical: the rules' stable(o) with the least change.
+Pose upright(const Pose& p) {
+  int best = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(p.linear()(2, k)) > std::abs(p.linear()(2, best))) best = k;
+  Eigen::Vector3d axis = p.linear().col(best);
+  if (axis.z() < 0) axis = -axis;
+  Pose out = p;
+  out.linear() =
+      Eigen::Quaterniond::FromTwoVectors(axis, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+      p.linear();
+  return out;
+}
+
+DdmcmcState make_state(std::vector<Pose> poses, double log_likelihood, PriorEvaluation&& prior) {
+  DdmcmcState s;
+  s.poses = std::move(poses);
+  s.evidence = std::move(prior.evidence);
+  s.log_likelihood = log_likelihood;
+  s.log_prior = prior.log_prior;
+  s.violation = std::move(prior.violation);
+  return s;
+}
+
+}  // namespace
+
+std::string DdmcmcOptions::validate() const {
+  if (candidates < 1) return "candidates: must be at least 1";
+  if (!(noise_scale > 0) || !std::isfinite(noise_scale))
+    return "noise_scale: must be a positive number";
+  if (!(pnp_rate >= 0 && pnp_rate <= 1)) return "pnp_rate: must be in [0, 1]";
+  if (!(data_driven_fraction >= 0 && data_driven_fraction <= 1))
+    return "data_driven_fraction: must be in [0, 1]";
+  return {};
+}
+
+double log_sum_exp(std::span<const double> values) {
+  double m = -kInf;
+  for (double v : values) m = std::max(m, v);
+  if (m == -kInf) return -kInf;
+  if (m == kInf) return kInf;
+  double s = 0;
+  for (double v : values) s += std::exp(v - m);
+  return m + std::log(s);
+}
+
+double log_acceptance_ratio(double log_posterior_current, double log_posterior_proposal,
+                            std::span<const double> log_w_candidates, double log_w_current,
+                            std::size_t best) {
+  if (log_posterior_proposal == -kInf) return -kInf;
+  if (log_posterior_current == -kInf) return kInf;
+  std::vector<double> all(log_w_candidates.begin(), log_w_candidates.end());
+  all.push_back(log_w_current);
+  const double log_denominator = log_sum_exp(all);
+  const double log_q_forward = log_w_candidates[best] - log_denominator;  // Q(M_{t+1}|M_t)
+  const double log_q_backward = log_w_current - log_denominator;          // Q(M_t|M_{t+1})
+  return (log_posterior_proposal + log_q_backward) - (log_posterior_current + log_q_forward);
+}
+
+DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, ScenePrior& prior,
+                        const DdmcmcOptions& options) {
+  if (auto e = options.validate(); !e.empty()) throw std::invalid_argument("ddmcmc: " + e);
+  const auto t_start = Clock::now();
+  const std::size_t n_obj = scene.objects.size();
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  DdmcmcResult result;
+
+  std::vector<Pose> poses;
+  for (const auto& o : scene.objects) poses.push_back(o.pose_table);
+  std::vector<double> object_ll(n_obj);
+  for (std::size_t i = 0; i < n_obj; ++i)
+    object_ll[i] = likelihood.object_log_likelihood(i, poses[i]);
+  double total_ll = 0;
+  for (double v : object_ll) total_ll += v;
+  {
+    auto t0 = Clock::now();
+    PriorEvaluation pe = prior.evaluate(poses);
+    result.seconds_prior += seconds_since(t0);
+    result.initial = make_state(poses, total_ll, std::move(pe));
+  }
+  DdmcmcState current = result.initial;
+  result.best = current;
+  std::string current_key = evidence_key(current.evidence);
+
+  // The data-driven candidates do not depend on the chain state: fit them once.
+  std::vector<std::optional<Pose>> pnp(n_obj);
+  std::vector<std::optional<Eigen::Matrix<double, 6, 6>>> laplace(n_obj);
+  std::vector<WeakDirection> weak(n_obj);
+  if (options.pnp_candidate)
+    for (std::size_t i = 0; i < n_obj; ++i) {
+      pnp[i] = pnp_pose(scene, i, scene.objects[i].pose_table);
+      if (pnp[i] && options.data_driven_fraction > 0)
+        laplace[i] = laplace_factor(likelihood, i, *pnp[i]);
+      if (laplace[i]) weak[i] = weak_direction(*laplace[i]);
+    }
+  const auto n_data_driven =
+      static_cast<std::uint32_t>(std::lround(options.data_driven_fraction * options.candidates));
+
+  std::vector<std::vector<Pose>> cand_poses;
+  std::vector<double> log_w;
+  std::vector<double> cand_object_ll;
+  for (std::uint32_t t = 0; t < options.iterations && n_obj > 0; ++t) {
+    auto t0 = Clock::now();
+    if ((options.cancel != nullptr && options.cancel->load()) || t0 >= options.deadline) {
+      result.stopped_early = true;
+      result.cancelled = options.cancel != nullptr && options.cancel->load();
+      break;
+    }
+    DdmcmcStep step;
+    cand_poses.clear();
+    log_w.clear();
+    cand_object_ll.clear();
+    std::size_t pnp_index = std::numeric_limits<std::size_t>::max();
+    // Drawn every iteration so the random stream does not depend on the options' effect.
+    const double u_pnp = uniform(rng);
+    const bool first_sweep = options.moves == MoveMode::PerObject ? t < n_obj : t == 0;
+    const bool offer_pnp = first_sweep || u_pnp < options.pnp_rate;
+    if (options.moves == MoveMode::PerObject) {
+      const std::size_t i = t % n_obj;
+      step.object = static_cast<int>(i);
+      const auto& sig = scene.objects[i].proposal;
+      const double rest = total_ll - object_ll[i];
+      for (std::uint32_t k = 0; k < options.candidates; ++k) {
+        std::vector<Pose> c = current.poses;
+        if (laplace[i] && k < n_data_driven)
+          c[i] = laplace_sample(*pnp[i], *laplace[i], rng);
+        else
+          c[i] = perturb(current.poses[i], options.noise_scale * sig.rot_rad,
+                         options.noise_scale * sig.trans_m, rng);
+        const double ll = likelihood.object_log_likelihood(i, c[i]);
+        cand_object_ll.push_back(ll);
+        log_w.push_back(rest + ll);
+        cand_poses.push_back(std::move(c));
+      }
+      if (pnp[i] && offer_pnp) {
+        std::vector<Pose> c = current.poses;
+        c[i] = *pnp[i];
+        const double ll = likelihood.object_log_likelihood(i, c[i]);
+        pnp_index = log_w.size();
+        cand_object_ll.push_back(ll);
+        log_w.push_back(rest + ll);
+        cand_poses.push_back(std::move(c));
+      }
+      if (options.snap_candidate && laplace[i]) {
+        // The current pose and the PnP fit, each as it is and turned upright, slid along the
+        // weak direction onto their support (upright ones also unslid when no support is near).
+        std::vector<Pose> others = current.poses;
+        for (const Pose* base : {&current.poses[i], &*pnp[i]}) {
+          if (options.resolve_candidate)
+            if (auto r = resolve_intersections(scene, current.poses, i, *base, weak[i],
+                                               options.evidence)) {
+              std::vector<Pose> c = current.poses;
+              c[i] = *r;
+              const double ll = likelihood.object_log_likelihood(i, c[i]);
+              cand_object_ll.push_back(ll);
+              log_w.push_back(rest + ll);
+              cand_poses.push_back(std::move(c));
+            }
+          for (bool turn : {false, true}) {
+            others[i] = turn ? upright(*base) : *base;
+            std::optional<Pose> cand = snap_to_support(scene, others, i, weak[i]);
+            if (!cand && turn) cand = others[i];
+            if (!cand) continue;
+            std::vector<Pose> c = current.poses;
+            c[i] = *cand;
+            const double ll = likelihood.object_log_likelihood(i, c[i]);
+            cand_object_ll.push_back(ll);
+            log_w.push_back(rest + ll);
+            cand_poses.push_back(std::move(c));
+          }
+        }
+      }
+    } else {
+      for (std::uint32_t k = 0; k < options.candidates; ++k) {
+        std::vector<Pose> c(n_obj);
+        for (std::size_t i = 0; i < n_obj; ++i) {
+          const auto& sig = scene.objects[i].proposal;
+          if (laplace[i] && k < n_data_driven)
+            c[i] = laplace_sample(*pnp[i], *laplace[i], rng);
+          else
+            c[i] = perturb(current.poses[i], options.noise_scale * sig.rot_rad,
+                           options.noise_scale * sig.trans_m, rng);
+        }
+        log_w.push_back(likelihood.log_likelihood(c));
+        cand_poses.push_back(std::move(c));
+      }
+      bool any_pnp = false;
+      std::vector<Pose> c = current.poses;
+      for (std::size_t i = 0; i < n_obj; ++i)
+        if (pnp[i] && offer_pnp) c[i] = *pnp[i], any_pnp = true;
+      if (any_pnp) {
+        pnp_index = log_w.size();
+        log_w.push_back(likelihood.log_likelihood(c));
+        cand_poses.push_back(std::move(c));
+      }
+    }
+    const auto best =
+        static_cast<std::size_t>(std::max_element(log_w.begin(), log_w.end()) - log_w.begin());
+    step.pnp_best = best == pnp_index;
+    step.proposal_log_likelihood = log_w[best];
+    result.seconds_likelihood += seconds_since(t0);
+
+    t0 = Clock::now();
+    PriorEvaluation pe = prior.evaluate(cand_poses[best]);
+    result.seconds_prior += seconds_since(t0);
+    step.proposal_log_prior = pe.log_prior;
+    const std::string key = evidence_key(pe.evidence);
+    step.evidence_changed = key != current_key;
+    step.log_acceptance = log_acceptance_ratio(current.log_posterior(), log_w[best] + pe.log_prior,
+                                               log_w, current.log_likelihood, best);
+    // Always draw u so the random stream does not depend on the outcome of earlier steps.
+    const double u = uniform(rng);
+    step.accepted = step.log_acceptance >= 0 || std::log(u) < step.log_acceptance;
+    if (step.accepted) {
+      ++result.accepted;
+      if (options.moves == MoveMode::PerObject) {
+        object_ll[static_cast<std::size_t>(step.object)] = cand_object_ll[best];
+        total_ll = log_w[best];
+      } else {
+        for (std::size_t i = 0; i < n_obj; ++i)
+          object_ll[i] = likelihood.object_log_likelihood(i, cand_poses[best][i]);
+        total_ll = log_w[best];
+      }
+      current = make_state(std::move(cand_poses[best]), total_ll, std::move(pe));
+      current_key = key;
+      if (current.log_posterior() > result.best.log_posterior()) {
+        result.best = current;
+        result.best_iteration = static_cast<int>(t);
+      }
+    }
+    step.log_likelihood = current.log_likelihood;
+    step.log_prior = current.log_prior;
+    result.steps.push_back(step);
+  }
+  result.last = current;
+  result.seconds = seconds_since(t_start);
+  return result;
+}
+
+}  // namespace ksmc::scene

@@ -1,0 +1,141 @@
+#pragma once
+/// Knowledge-supervised data-driven MCMC (paper, "Data Driven MCMC"). In iteration t with pose
+/// estimate e_{t,0}: n candidates e_{t,i} by Gaussian noise on e_{t,0} (one object or all objects,
+/// noise from each object's proposal_sigma), optionally a data-driven candidate (the PnP fit of
+/// the object's keypoints), all weighted by the likelihood w(e) = p(D|e); the best e* becomes the
+/// proposal; its scene graph M_{t+1} and prior are computed, and it is accepted with probability
+///   min(1, P(M_{t+1}|D) Q(M_t|M_{t+1}) / (P(M_t|D) Q(M_{t+1}|M_t)))
+/// with Q(M_{t+1}|M_t) = w(e*) / (sum_i w(e_{t,i}) + w(e_{t,0})) and
+///      Q(M_t|M_{t+1}) = w(e_{t,0}) / (same sum),
+/// everything in log space with log-sum-exp. The result is the chain's maximum a posteriori
+/// state M* = argmax p(M|D) (paper, eq. 2) and its last state.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "scene/analysis/likelihood.hpp"
+#include "scene/analysis/prior.hpp"
+#include "scene/evidence/evidence.hpp"
+#include "scene/model/scene.hpp"
+
+namespace ksmc::scene {
+
+/// Which objects one iteration moves.
+enum class MoveMode {
+  PerObject,  ///< one object per iteration, in turn (round robin over the objects)
+  Joint,      ///< every object at once
+};
+
+struct DdmcmcOptions {
+  /// MH iterations (each proposes one move). Default 120: with per-object moves that is 20 sweeps
+  /// over a six-object scene, after which the best posterior no longer changes on the examples.
+  std::uint32_t iterations = 120;
+  /// Gaussian candidates per iteration (the paper's n). Default 20.
+  std::uint32_t candidates = 20;
+  /// Multiplies every object's proposal_sigma (rotation and translation). Default 1.
+  double noise_scale = 1.0;
+  /// Seed of the chain; the same seed gives the same chain.
+  std::uint64_t seed = 1;
+  MoveMode moves = MoveMode::PerObject;
+  /// Offer the PnP fit of the moved object's keypoints (OpenCV solvePnP, iterative, from the
+  /// measured pose; objects with at least 4 keypoints) as one more candidate: always in the first
+  /// sweep (every object once; the first iteration for joint moves), later with probability
+  /// pnp_rate per iteration. It is the likelihood maximum, so it wins whenever it is offered;
+  /// offering it always would pin the chain to it and stop the prior from acting. Default on.
+  bool pnp_candidate = true;
+  /// Probability of offering the PnP candidate after the first sweep. Default 0.1.
+  double pnp_rate = 0.1;
+  /// Fraction of the candidates of an object with a PnP fit that are drawn from the Laplace
+  /// approximation of its keypoint likelihood (a Gaussian around the PnP fit whose covariance is
+  /// the inverse of the negative Hessian of the log-likelihood), the rest by Gaussian noise on
+  /// the current pose. These candidates explore the directions the keypoints hardly constrain
+  /// (mostly depth), where the rules can repair the scene graph at little cost in likelihood.
+  /// Default 0.5; 0 gives the paper's Gaussian noise only.
+  double data_driven_fraction = 0.5;
+  /// Per-object moves of an object with a Laplace approximation also offer the current pose and
+  /// the PnP fit, each as it is and turned upright (its box axis nearest the table normal made
+  /// vertical, the smallest rotation), slid along the direction the keypoints constrain least
+  /// (mostly depth) until the box rests on the table or on the box below it (within 3 sigma of
+  /// that direction); upright poses with no support in reach are offered unslid. Default on.
+  bool snap_candidate = true;
+  /// Per-object moves of an object with a Laplace approximation whose box interpenetrates another
+  /// body also offer the current pose and the PnP fit slid along the weak direction by the
+  /// smallest shift (0.5 mm steps, within 3 sigma) after which it interpenetrates nothing (the
+  /// evidence tolerances below decide). Default on.
+  bool resolve_candidate = true;
+  /// Tolerances for the knowledge-driven candidates; analyze_scene copies the prior's.
+  EvidenceOptions evidence;
+  /// When set and true, the chain stops before its next iteration (Ctrl-C); may be null.
+  const std::atomic<bool>* cancel = nullptr;
+  /// The chain stops before an iteration past this time. Default: no bound.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Returns the name of the first invalid field with a reason, or empty.
+  [[nodiscard]] std::string validate() const;
+};
+
+/// One iteration of the chain.
+struct DdmcmcStep {
+  int object = -1;        ///< moved object index, -1 for a joint move
+  bool pnp_best = false;  ///< the proposal was the PnP candidate
+  double proposal_log_likelihood = 0;
+  double proposal_log_prior = 0;
+  double log_acceptance = 0;  ///< log of the MH ratio (before min(1, .))
+  bool accepted = false;
+  bool evidence_changed = false;  ///< the proposal's scene graph differs from the current one
+  double log_likelihood = 0;      ///< of the chain state after this iteration
+  double log_prior = 0;
+  [[nodiscard]] double log_posterior() const { return log_likelihood + log_prior; }
+};
+
+/// A state of the chain.
+struct DdmcmcState {
+  std::vector<Pose> poses;  ///< table frame, one per object
+  SceneEvidence evidence;
+  double log_likelihood = 0;
+  double log_prior = 0;
+  std::string violation;  ///< hard rule broken when log_prior is -inf
+  [[nodiscard]] double log_posterior() const { return log_likelihood + log_prior; }
+};
+
+struct DdmcmcResult {
+  DdmcmcState initial;      ///< the measured poses
+  DdmcmcState best;         ///< maximum posterior over the chain (the answer, paper eq. 2)
+  DdmcmcState last;         ///< the chain's last state
+  int best_iteration = -1;  ///< iteration where `best` was reached (-1: the initial state)
+  std::vector<DdmcmcStep> steps;
+  std::uint32_t accepted = 0;
+  [[nodiscard]] double acceptance_rate() const {
+    return steps.empty() ? 0.0 : static_cast<double>(accepted) / static_cast<double>(steps.size());
+  }
+  /// The chain stopped before `iterations` (cancel or deadline): steps.size() were done.
+  bool stopped_early = false;
+  bool cancelled = false;         ///< stopped by `cancel` (else by the deadline)
+  double seconds = 0;             ///< whole chain
+  double seconds_likelihood = 0;  ///< candidates and their weights
+  double seconds_prior = 0;       ///< evidence and prior of the proposals
+};
+
+/// log of the MH ratio with the paper's Q terms. `log_w_candidates` are the log weights of all
+/// candidates (the proposal among them at index `best`), `log_w_current` that of e_{t,0}.
+/// Both Q terms share the denominator sum_i w(e_{t,i}) + w(e_{t,0}) (log-sum-exp).
+/// Convention: a current state of posterior 0 accepts any proposal of non-zero posterior
+/// (+inf); a proposal of posterior 0 is never accepted (-inf).
+[[nodiscard]] double log_acceptance_ratio(double log_posterior_current,
+                                          double log_posterior_proposal,
+                                          std::span<const double> log_w_candidates,
+                                          double log_w_current, std::size_t best);
+
+/// log(sum exp(x)) over the values, -inf for none.
+[[nodiscard]] double log_sum_exp(std::span<const double> values);
+
+/// Runs the chain from the scene's poses. Throws std::invalid_argument for invalid options and
+/// passes on PriorError.
+DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, ScenePrior& prior,
+                        const DdmcmcOptions& options);
+
+}  // namespace ksmc::scene

@@ -1,0 +1,273 @@
+// The scene generator (scene/datasets/synth.hpp): random layouts, checked against the evidence of
+// their true poses, observed with keypoints, pose noise and outliers; labels and provenance.
+#include "scene/datasets/synth.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+
+#include "scene/datasets/synth_layout.hpp"
+
+namespace ksmc::scene {
+namespace {
+
+using detail::Layout;
+using detail::LayoutBody;
+
+// Stream numbers of synth_scene (SynthRng::stream).
+enum Stream : std::uint64_t { kLayout = 1, kKeypoints, kPixelNoise, kPoseNoise, kOutliers, kOrder };
+
+std::string prob_error(const char* name, double p) {
+  if (!(p >= 0.0 && p <= 1.0))
+    return fmt::format("{}: expected a probability in [0, 1], got {}", name, p);
+  return {};
+}
+
+Camera synth_camera(const SynthOptions& o) {
+  Camera c;
+  c.width = o.image_width;
+  c.height = o.image_height;
+  const double cx = (o.image_width - 1) / 2.0, cy = (o.image_height - 1) / 2.0;
+  c.K << o.focal_px, 0.0, cx, 0.0, o.focal_px, cy, 0.0, 0.0, 1.0;
+  c.dist = {0, 0, 0, 0, 0};
+  c.sigma_x_px = c.sigma_y_px = o.keypoint_sigma_px;
+  return c;
+}
+
+/// The observed bodies (not removed) in the order they get their ids.
+std::vector<int> observed_order(const Layout& L, SynthRng& rng) {
+  std::vector<int> order;
+  for (std::size_t i = 0; i < L.bodies.size(); ++i)
+    if (!L.bodies[i].removed) order.push_back(static_cast<int>(i));
+  for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.next() % i]);
+  return order;
+}
+
+using PairSet = std::set<std::pair<std::size_t, std::size_t>>;  // body indices, a < b or ordered
+
+/// Compares the evidence of the true observed poses with the labels of the layout; returns the
+/// first mismatch, or empty. `scene_body[i]` is the evidence body of layout body i (0 = none).
+std::string check_labels(const Layout& L, const std::vector<std::size_t>& scene_body,
+                         const SceneEvidence& ev, PairSet& support) {
+  auto body_of = [&](int layout_index) {
+    return layout_index < 0 ? std::size_t{0} : scene_body[layout_index];
+  };
+  PairSet contact, intersect;
+  support.clear();
+  std::vector<std::uint8_t> stable(ev.num_bodies, 0), hover(ev.num_bodies, 0);
+  stable[0] = 1;
+  for (std::size_t i = 0; i < L.bodies.size(); ++i) {
+    const LayoutBody& b = L.bodies[i];
+    const std::size_t me = scene_body[i];
+    if (me == 0) continue;  // removed
+    const std::size_t on = body_of(b.rests_on);
+    auto pair = [](std::size_t a, std::size_t c) {
+      return std::make_pair(std::min(a, c), std::max(a, c));
+    };
+    switch (b.role) {
+      case SynthRole::Base:
+      case SynthRole::Stacked:
+        if (on == 0 && b.rests_on >= 0) return "supporter removed";
+        stable[me] = 1;
+        contact.insert(pair(on, me));
+        support.insert({on, me});
+        break;
+      case SynthRole::Board:
+        contact.insert(pair(0, me));
+        contact.insert(pair(on, me));
+        break;
+      case SynthRole::Hover:
+        stable[me] = 1;
+        hover[me] = 1;
+        break;
+      case SynthRole::False:
+        intersect.insert(pair(on, me));
+        break;
+    }
+  }
+  const std::size_t n = ev.num_bodies;
+  for (std::size_t a = 1; a < n; ++a) {
+    if (ev.stable[a] != stable[a]) return fmt::format("stable({}) differs", a);
+    if (ev.hover[a] != hover[a]) return fmt::format("hover({}) differs", a);
+  }
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b) {
+      if (ev.at(ev.contact, a, b) != contact.contains({a, b}))
+        return fmt::format("contact({},{}) differs", a, b);
+      if (ev.at(ev.intersect, a, b) != intersect.contains({a, b}))
+        return fmt::format("intersect({},{}) differs", a, b);
+    }
+  // Support as rule r10 derives it from the evidence: stable both, contact, higher.
+  PairSet r10;
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b)
+      if (a != b && ev.stable[a] && ev.stable[b] && ev.at(ev.contact, a, b) &&
+          ev.at(ev.higher, b, a))
+        r10.insert({a, b});
+  if (r10 != support) return "support differs";
+  return {};
+}
+
+Pose noisy(const Pose& p, const SynthOptions& o, SynthRng& rng) {
+  Eigen::Vector3d w, d;
+  for (int k = 0; k < 3; ++k) w(k) = rng.normal();
+  for (int k = 0; k < 3; ++k) d(k) = rng.normal();
+  w *= o.pose_noise_deg * std::numbers::pi / 180.0;
+  d *= o.pose_noise_mm / 1000.0;
+  Pose out = p;
+  if (w.norm() > 0) out.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()) * p.linear();
+  out.translation() += d;
+  return out;
+}
+
+}  // namespace
+
+const char* synth_role_name(SynthRole r) {
+  switch (r) {
+    case SynthRole::Base:
+      return "base";
+    case SynthRole::Stacked:
+      return "stacked";
+    case SynthRole::Board:
+      return "board";
+    case SynthRole::Hover:
+      return "hover";
+    case SynthRole::False:
+      return "false";
+  }
+  return "?";
+}
+
+std::string SynthOptions::validate() const {
+  if (min_base < 1) return fmt::format("min_base: expected at least 1, got {}", min_base);
+  if (max_base < min_base || max_base > 8)
+    return fmt::format("max_base: expected min_base..8, got {}", max_base);
+  for (auto [name, p] : {std::pair{"stack_probability", stack_probability},
+                         {"stack3_probability", stack3_probability},
+                         {"lean_probability", lean_probability},
+                         {"hidden_probability", hidden_probability},
+                         {"false_probability", false_probability},
+                         {"false_on_table_probability", false_on_table_probability},
+                         {"outlier_fraction", outlier_fraction}})
+    if (auto e = prob_error(name, p); !e.empty()) return e;
+  auto nonneg = [](const char* name, double v, double max) -> std::string {
+    if (!(v >= 0.0 && v <= max)) return fmt::format("{}: expected 0..{}, got {}", name, max, v);
+    return {};
+  };
+  if (auto e = nonneg("pose_noise_deg", pose_noise_deg, 45); !e.empty()) return e;
+  if (auto e = nonneg("pose_noise_mm", pose_noise_mm, 100); !e.empty()) return e;
+  if (auto e = nonneg("keypoint_noise_px", keypoint_noise_px, 100); !e.empty()) return e;
+  if (!(outlier_min_px > 0 && outlier_max_px >= outlier_min_px && outlier_max_px <= 200))
+    return "outlier_min_px, outlier_max_px: expected 0 < min <= max <= 200";
+  if (keypoints_per_face < 1 || keypoints_per_face > 1000)
+    return fmt::format("keypoints_per_face: expected 1..1000, got {}", keypoints_per_face);
+  if (min_keypoints < 0) return "min_keypoints: expected >= 0";
+  if (image_width < 16 || image_width > 20000 || image_height < 16 || image_height > 20000)
+    return fmt::format("image_width, image_height: expected 16..20000, got {} x {}", image_width,
+                       image_height);
+  if (!(focal_px >= 1 && focal_px <= 1e6))
+    return fmt::format("focal_px: expected 1..1e6, got {}", focal_px);
+  if (!(keypoint_sigma_px > 0)) return "keypoint_sigma_px: expected > 0";
+  if (!(proposal_rot_rad > 0) || !(proposal_trans_m > 0))
+    return "proposal_rot_rad, proposal_trans_m: expected > 0";
+  if (max_attempts < 1) return "max_attempts: expected at least 1";
+  if (auto e = evidence.validate(); !e.empty()) return "evidence." + e;
+  return {};
+}
+
+SynthScene synth_scene(const SynthOptions& o, std::uint64_t seed, std::size_t index) {
+  if (auto e = o.validate(); !e.empty()) throw std::invalid_argument(e);
+  SynthRng layout_rng = SynthRng::stream(seed, index, kLayout);
+  SynthRng key_rng = SynthRng::stream(seed, index, kKeypoints);
+  SynthRng order_rng = SynthRng::stream(seed, index, kOrder);
+  SynthScene out;
+  for (int attempt = 1; attempt <= o.max_attempts; ++attempt) {
+    const Layout L = detail::random_layout(o, layout_rng);
+    const std::vector<int> order = observed_order(L, order_rng);
+    Scene s;
+    s.camera = synth_camera(o);
+    s.table.T_sensor_table = detail::look_at(L.eye, L.target);
+    std::vector<std::size_t> scene_body(L.bodies.size(), 0);
+    std::vector<Pose> poses;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const LayoutBody& b = L.bodies[order[k]];
+      SceneObject obj;
+      obj.id = obj.constant = std::to_string(k + 1);
+      obj.cls = b.cls;
+      obj.half_extents = b.half;
+      obj.pose_table = b.pose;
+      obj.proposal = {o.proposal_rot_rad, o.proposal_trans_m};
+      s.objects.push_back(obj);
+      poses.push_back(b.pose);
+      scene_body[order[k]] = k + 1;
+    }
+    PairSet support;
+    const SceneEvidence ev = compute_evidence(s, poses, o.evidence);
+    if (!check_labels(L, scene_body, ev, support).empty()) continue;
+    // Keypoints: occluders are every real box (removed supporters included: they are in the
+    // world, only not detected) and the table; false estimates occlude nothing.
+    std::vector<Box> world{Box::from_pose(s.table_box_pose(), s.table.half_extents)};
+    std::vector<int> world_body{-1};
+    for (std::size_t i = 0; i < L.bodies.size(); ++i)
+      if (L.bodies[i].role != SynthRole::False) {
+        world.push_back(Box::from_pose(L.bodies[i].pose, L.bodies[i].half));
+        world_body.push_back(static_cast<int>(i));
+      }
+    bool visible = true;
+    for (std::size_t k = 0; k < order.size() && visible; ++k) {
+      std::vector<Box> occluders;
+      for (std::size_t w = 0; w < world.size(); ++w)
+        if (world_body[w] != order[k]) occluders.push_back(world[w]);
+      const LayoutBody& b = L.bodies[order[k]];
+      s.objects[k].keypoints = visible_keypoints(s, L.eye, Box::from_pose(b.pose, b.half),
+                                                 occluders, o.keypoints_per_face, key_rng);
+      visible = static_cast<int>(s.objects[k].keypoints.model.size()) >= o.min_keypoints;
+    }
+    if (!visible) continue;
+
+    // Accepted: labels, then the measurement noise (streams independent of the layout tries).
+    GroundTruth gt;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const LayoutBody& b = L.bodies[order[k]];
+      out.true_poses.push_back(b.pose);
+      out.roles.push_back(b.role);
+      out.rests_on.push_back(b.rests_on < 0 ? s.table.id
+                             : scene_body[b.rests_on] == 0
+                                 ? std::string("removed")
+                                 : std::to_string(scene_body[b.rests_on]));
+      if (b.role == SynthRole::Hover) gt.hidden_ids.push_back(s.objects[k].id);
+      if (b.role == SynthRole::False) gt.false_ids.push_back(s.objects[k].id);
+    }
+    auto name = [&](std::size_t body) { return body == 0 ? s.table.id : s.objects[body - 1].id; };
+    for (const auto& [a, b] : support) gt.support.emplace_back(name(a), name(b));
+    s.ground_truth = gt;
+    for (const LayoutBody& b : L.bodies)
+      if (b.removed) {
+        SceneObject r;
+        r.id = "removed";
+        r.cls = b.cls;
+        r.half_extents = b.half;
+        r.pose_table = b.pose;
+        out.removed.push_back(r);
+      }
+    SynthRng pixel_rng = SynthRng::stream(seed, index, kPixelNoise);
+    SynthRng pose_rng = SynthRng::stream(seed, index, kPoseNoise);
+    SynthRng outlier_rng = SynthRng::stream(seed, index, kOutliers);
+    for (auto& obj : s.objects) {
+      perturb_keypoints(obj.keypoints, s.camera, o, pixel_rng, outlier_rng);
+      obj.pose_table = noisy(obj.pose_table, o, pose_rng);
+    }
+    out.scene = std::move(s);
+    out.attempts = attempt;
+    out.scene.provenance_json = synth_provenance_json(out, o, seed, index);
+    return out;
+  }
+  throw SynthError(fmt::format("scene {} of seed {}: no layout matched its labels in {} attempts",
+                               index, seed, o.max_attempts));
+}
+
+}  // namespace ksmc::scene

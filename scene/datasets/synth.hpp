@@ -1,0 +1,146 @@
+#pragma once
+/// Synthetic labelled table-top scenes (issue #7, `ksmc scene synth`): boxes of varied sizes
+/// standing on the table, stacks of two or three, boards leaning on a box and the table; hidden
+/// objects made by removing a supporter from the observed set (what rested on it hovers); false
+/// estimates injected as tilted poses that penetrate an object or the table; pose noise on the
+/// observed poses; keypoints on the camera-facing, unoccluded faces projected with the true pose
+/// plus pixel noise and optional outliers. The ground truth is checked against the evidence of
+/// the true poses (scene/evidence/evidence.hpp) and a layout whose evidence does not match the
+/// intended labels is resampled. Labelling rules: docs/scene-eval.md.
+///
+/// Reproducibility: scene `index` of set `seed` is a function of (seed, index, options) only.
+/// Separate random streams drive the layout, the keypoints, the pixel noise, the pose noise and
+/// the outliers, so changing a noise level keeps the layout and the keypoint positions (the
+/// noise sweep of `scene eval` relies on it).
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "scene/datasets/synth_random.hpp"
+#include "scene/evidence/evidence.hpp"
+#include "scene/model/box.hpp"
+#include "scene/model/scene.hpp"
+
+namespace ksmc::scene {
+
+class SynthError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SynthOptions {
+  // --- composition (probabilities per scene unless said otherwise)
+  int min_base = 2;                 ///< boxes standing on the table, at least (default 2)
+  int max_base = 5;                 ///< at most (default 5)
+  double stack_probability = 0.4;   ///< a base box carries a second box (default 0.4, per box)
+  double stack3_probability = 0.3;  ///< a stacked box carries a third (default 0.3, per stack)
+  double lean_probability = 0.35;   ///< a board leans on a free base box and the table (0.35)
+  /// A supporter in a stack is removed from the observed set: the box on it hovers and has a
+  /// hidden object under it (default 0.4; needs a stack, else the scene has no hidden object).
+  double hidden_probability = 0.4;
+  double false_probability = 0.3;  ///< a false estimate is injected (default 0.3)
+  /// The false estimate sinks into the table instead of piercing an object (default 0.25).
+  double false_on_table_probability = 0.25;
+
+  // --- measurement
+  /// Pose noise on the observed poses: std. dev. per axis of the rotation vector, degrees
+  /// (default 1), and of the translation, millimetres (default 2). The keypoints keep the true
+  /// pose.
+  double pose_noise_deg = 1.0;
+  double pose_noise_mm = 2.0;
+  double keypoint_noise_px = 0.5;  ///< Gaussian pixel noise per axis on the keypoints (0.5 px)
+  /// Fraction of each object's keypoints replaced by outliers: the true projection moved by a
+  /// random offset of outlier_min_px..outlier_max_px in a random direction (default 0).
+  double outlier_fraction = 0.0;
+  double outlier_min_px = 10.0;  ///< smallest outlier offset (default 10 px)
+  double outlier_max_px = 40.0;  ///< largest outlier offset (default 40 px)
+  int keypoints_per_face = 34;   ///< points sampled per camera-facing face before occlusion (34)
+  /// The pinhole camera (no distortion, principal point at the image centre): image size in
+  /// pixels and focal length in pixels. Defaults 1280 x 960, f = 1050 px: the camera of the
+  /// example scenes (scripts/make_example_scenes.py); 640 x 480, f = 525 px has the same field of
+  /// view at half the resolution (docs/scene-eval.md compares them).
+  int image_width = 1280;
+  int image_height = 960;
+  double focal_px = 1050.0;
+  /// Every observed object keeps at least this many visible keypoints, else the layout is
+  /// resampled (default 8; PnP needs 4).
+  int min_keypoints = 8;
+  double keypoint_sigma_px = 1.0;   ///< written as camera.keypoint_sigma_px (paper: 1 px)
+  double proposal_rot_rad = 0.02;   ///< written as each object's proposal_sigma.rot_rad (0.02)
+  double proposal_trans_m = 0.005;  ///< written as proposal_sigma.trans_m (5 mm)
+
+  /// Layouts tried per scene before giving up with SynthError (default 1000).
+  int max_attempts = 1000;
+  /// Tolerances the labels are checked with (defaults: those of `scene evidence`).
+  EvidenceOptions evidence;
+
+  /// Returns the name of the first invalid field with a reason, or empty.
+  [[nodiscard]] std::string validate() const;
+};
+
+/// What an object of a synthetic scene is (kept in the provenance, for explanations).
+enum class SynthRole : std::uint8_t {
+  Base,     ///< stands on the table
+  Stacked,  ///< rests on another box
+  Board,    ///< leans on a box and the table (tilted)
+  Hover,    ///< rested on a box that was removed: hovers, has a hidden object under it
+  False,    ///< an injected false estimate (tilted, penetrates an object or the table)
+};
+[[nodiscard]] const char* synth_role_name(SynthRole r);
+
+struct SynthScene {
+  Scene scene;                   ///< observed poses, keypoints, ground_truth, provenance
+  std::vector<Pose> true_poses;  ///< per scene.objects, table frame (false estimates: injected)
+  std::vector<SynthRole> roles;  ///< per scene.objects
+  /// Per scene.objects: the id of the body it rests or leans on ("T" for the table, empty for a
+  /// false estimate); for a false estimate the id of the body it penetrates.
+  std::vector<std::string> rests_on;
+  std::vector<SceneObject> removed;  ///< the hidden supporters, at their true poses
+  int attempts = 0;                  ///< layouts tried
+};
+
+/// Generates scene `index` of the set `seed`. Throws std::invalid_argument for invalid options
+/// and SynthError when no layout matched its labels within max_attempts.
+SynthScene synth_scene(const SynthOptions& options, std::uint64_t seed, std::size_t index);
+
+/// The options, seed and index recorded in a synthetic scene's provenance (Scene::provenance_json
+/// of a scene written by synth_scene), so that the scene can be regenerated with other noise
+/// levels. Throws SynthError when the provenance is not that of synth_scene.
+struct SynthOrigin {
+  SynthOptions options;
+  std::uint64_t seed = 0;
+  std::size_t index = 0;
+};
+SynthOrigin synth_origin(const std::string& provenance_json);
+
+/// The provenance written with a synthetic scene: generator, seed, index, attempts, every
+/// option, and per object its role, what it rests on and its true pose; the removed supporters.
+std::string synth_provenance_json(const SynthScene& scene, const SynthOptions& options,
+                                  std::uint64_t seed, std::size_t index);
+
+// --- internal pieces, exposed for the tests (scene/datasets/synth_keypoints.cpp)
+// -----------------------
+
+/// True when the segment from `from` to `to` (stopping 0.1 mm before `to`) passes through `box`
+/// (slab test in the box frame).
+[[nodiscard]] bool segment_hits_box(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                                    const Box& box);
+
+/// Keypoints of one box seen from `eye` (table frame): `per_face` random points on each face whose
+/// outward normal points towards the eye, kept when no box of `occluders` lies between the eye
+/// and the point and the point projects into the image. `image` holds the exact projections (no
+/// noise).
+Keypoints visible_keypoints(const Scene& scene, const Eigen::Vector3d& eye, const Box& box,
+                            const std::vector<Box>& occluders, int per_face, SynthRng& rng);
+
+/// Adds N(0, noise_px^2) per axis to every image point, then replaces round(outlier_fraction * n)
+/// of them, chosen by a random permutation, by the exact projection moved by outlier_min_px ..
+/// outlier_max_px in a random direction (mirrored when it leaves the image). The draws do not
+/// depend on the levels: a larger fraction replaces a superset, a larger noise scales the same
+/// draws.
+void perturb_keypoints(Keypoints& keypoints, const Camera& camera, const SynthOptions& options,
+                       SynthRng& noise_rng, SynthRng& outlier_rng);
+
+}  // namespace ksmc::scene

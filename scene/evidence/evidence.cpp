@@ -1,0 +1,196 @@
+#include "scene/evidence/evidence.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "scene/evidence/fcl_box.hpp"
+
+namespace ksmc::scene {
+namespace {
+
+// Millimetres with two decimals; values that round to zero print as 0.00 (never -0.00).
+std::string mm(double metres) {
+  const double v = metres * 1000.0;
+  return fmt::format("{:.2f} mm", std::abs(v) < 0.005 ? 0.0 : v);
+}
+
+// Contact kind from the number of vertices of either box that lie on the other one (within the
+// pair's gap plus 0.5 mm): 1 vertex, 2 on one edge, 3 or more on a face; none: crossing edges.
+ContactKind contact_kind(const Box& a, const Box& b, double gap) {
+  const double tol = std::max(gap, 0.0) + 5e-4;
+  auto count = [tol](const Box& from, const Box& onto) {
+    int n = 0;
+    for (const auto& v : from.vertices()) n += point_box_distance(onto, v) <= tol ? 1 : 0;
+    return n;
+  };
+  const int k = std::max(count(a, b), count(b, a));
+  if (k >= 3) return ContactKind::Face;
+  if (k == 1) return ContactKind::Vertex;
+  return ContactKind::Edge;  // two vertices on one edge, or two edges crossing
+}
+
+}  // namespace
+
+std::string EvidenceOptions::validate() const {
+  if (!(std::isfinite(contact_distance_m) && contact_distance_m >= 0))
+    return fmt::format("contact_distance_m: must be a finite number >= 0, got {}",
+                       contact_distance_m);
+  if (!(std::isfinite(intersect_depth_m) && intersect_depth_m >= 0))
+    return fmt::format("intersect_depth_m: must be a finite number >= 0, got {}",
+                       intersect_depth_m);
+  if (!(vertical_angle_rad >= 0 && vertical_angle_rad < std::numbers::pi / 4))
+    return fmt::format("vertical_angle_rad: must be in [0, pi/4), got {}", vertical_angle_rad);
+  // A negative margin would let higher() be symmetric (rule r6 forbids it).
+  if (!(std::isfinite(higher_margin_m) && higher_margin_m >= 0))
+    return fmt::format("higher_margin_m: must be a finite number >= 0, got {}", higher_margin_m);
+  return {};
+}
+
+const char* contact_kind_name(ContactKind k) {
+  switch (k) {
+    case ContactKind::Vertex:
+      return "vertex";
+    case ContactKind::Edge:
+      return "edge";
+    case ContactKind::Face:
+      return "face";
+    case ContactKind::None:
+      break;
+  }
+  return "none";
+}
+
+PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& options,
+                           bool explain) {
+  PairEvidence pe;
+  const double tol = options.contact_distance_m;
+  // 1. Bounding spheres: a cheap lower bound of the distance.
+  const double sphere_gap = (b.centre - a.centre).norm() - a.radius() - b.radius();
+  if (sphere_gap > tol) {
+    pe.distance = sphere_gap;
+    pe.exact = false;
+    if (explain)
+      pe.reason = fmt::format("apart: gap >= {} (bounding spheres) > {}", mm(sphere_gap), mm(tol));
+    return pe;
+  }
+  // 2. Separating axes: a positive gap is a lower bound of the distance, a non-positive one is
+  // minus the exact penetration depth.
+  const SatResult sat = sat_box_box(a, b);
+  if (sat.separation > tol) {
+    pe.distance = sat.separation;
+    pe.exact = false;
+    if (explain)
+      pe.reason = fmt::format("apart: gap >= {} (separating axis {}) > {}", mm(sat.separation),
+                              sat.axis_index, mm(tol));
+    return pe;
+  }
+  if (sat.separation > 0) {
+    // 3. Separated by at most the tolerance along an axis: the exact distance decides. GJK may
+    // report a collision for a hair-thin gap; the true distance is never below the SAT gap.
+    const double d = std::max(fcl_box_distance(a, b), sat.separation);
+    pe.distance = d;
+    if (d <= tol) {
+      pe.contact = true;
+      pe.kind = contact_kind(a, b, d);
+      if (explain)
+        pe.reason = fmt::format("contact ({}): gap {} <= contact distance {}",
+                                contact_kind_name(pe.kind), mm(d), mm(tol));
+    } else if (explain) {
+      pe.reason = fmt::format("apart: gap {} > contact distance {}", mm(d), mm(tol));
+    }
+    return pe;
+  }
+  // 4. Overlapping or touching.
+  const double depth = -sat.separation;
+  pe.distance = -depth;
+  if (box_contains(b, a) || box_contains(a, b)) {
+    pe.intersect = true;
+    pe.contained = true;
+    if (explain)
+      pe.reason = fmt::format("intersect: one box inside the other (depth {})", mm(depth));
+    return pe;
+  }
+  if (depth > options.intersect_depth_m) {
+    pe.intersect = true;
+    if (explain)
+      pe.reason = fmt::format("intersect: depth {} > intersect depth {}", mm(depth),
+                              mm(options.intersect_depth_m));
+    return pe;
+  }
+  pe.contact = true;
+  pe.kind = contact_kind(a, b, 0.0);
+  if (explain)
+    pe.reason = fmt::format("contact ({}): touching, depth {} <= intersect depth {}",
+                            contact_kind_name(pe.kind), mm(depth), mm(options.intersect_depth_m));
+  return pe;
+}
+
+bool is_stable(const Box& box, const EvidenceOptions& options) {
+  // Paper: "any edge of an object OBB is parallel to the vertical axis of the table". The edges
+  // are the box axes; |axis . z| = cos(angle to z).
+  return box.axes.row(2).cwiseAbs().maxCoeff() >= std::cos(options.vertical_angle_rad);
+}
+
+bool is_higher(const Box& a, const Box& b, const EvidenceOptions& options) {
+  const double zb = options.higher_rule == HigherRule::Centre ? b.centre.z() : b.max_z();
+  return a.centre.z() > zb + options.higher_margin_m;
+}
+
+std::vector<Box> scene_bodies(const Scene& scene, std::span<const Pose> object_poses) {
+  if (object_poses.size() != scene.objects.size())
+    throw std::invalid_argument(fmt::format("scene_bodies: {} poses for {} objects",
+                                            object_poses.size(), scene.objects.size()));
+  std::vector<Box> bodies;
+  bodies.reserve(scene.objects.size() + 1);
+  bodies.push_back(Box::from_pose(scene.table_box_pose(), scene.table.half_extents));
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    bodies.push_back(Box::from_pose(object_poses[i], scene.objects[i].half_extents));
+  return bodies;
+}
+
+SceneEvidence compute_evidence(const Scene& scene, std::span<const Pose> object_poses,
+                               const EvidenceOptions& options, bool explain) {
+  const std::vector<Box> bodies = scene_bodies(scene, object_poses);
+  const std::size_t n = bodies.size();
+  SceneEvidence ev;
+  ev.num_bodies = n;
+  ev.stable.assign(n, 0);
+  ev.hover.assign(n, 0);
+  ev.contact.assign(n * n, 0);
+  ev.intersect.assign(n * n, 0);
+  ev.higher.assign(n * n, 0);
+  ev.pairs.reserve(n * (n - 1) / 2);
+  std::vector<std::uint8_t> touched(n, 0);
+  for (std::size_t a = 0; a < n; ++a) {
+    // The table is stable by definition (rule r9 requires it) and does not hover.
+    ev.stable[a] = a == 0 || is_stable(bodies[a], options) ? 1 : 0;
+    for (std::size_t b = a + 1; b < n; ++b) {
+      PairEvidence pe = classify_pair(bodies[a], bodies[b], options, explain);
+      pe.a = static_cast<std::uint32_t>(a);
+      pe.b = static_cast<std::uint32_t>(b);
+      if (pe.contact) ev.contact[a * n + b] = ev.contact[b * n + a] = 1;
+      if (pe.intersect) ev.intersect[a * n + b] = ev.intersect[b * n + a] = 1;
+      if (pe.contact || pe.intersect) touched[a] = touched[b] = 1;
+      ev.pairs.push_back(std::move(pe));
+    }
+  }
+  for (std::size_t a = 0; a < n; ++a) {
+    ev.hover[a] = a != 0 && !touched[a] ? 1 : 0;
+    for (std::size_t b = 0; b < n; ++b)
+      if (a != b && is_higher(bodies[a], bodies[b], options)) ev.higher[a * n + b] = 1;
+  }
+  return ev;
+}
+
+SceneEvidence compute_evidence(const Scene& scene, const EvidenceOptions& options, bool explain) {
+  std::vector<Pose> poses;
+  poses.reserve(scene.objects.size());
+  for (const auto& o : scene.objects) poses.push_back(o.pose_table);
+  return compute_evidence(scene, poses, options, explain);
+}
+
+}  // namespace ksmc::scene

@@ -1,0 +1,91 @@
+#pragma once
+/// Evidence generation (paper, section "Evidence Generation"): the scene predicates computed from
+/// oriented boxes in the table frame. Contact and intersection come from box-box queries (FCL,
+/// cross-checked against an exact separating-axis test), classified with tolerances.
+
+#include <cstdint>
+#include <numbers>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "scene/model/box.hpp"
+#include "scene/model/scene.hpp"
+
+namespace ksmc::scene {
+
+/// What "the position of o1 is higher than the position of o2" means (docs/scene-evidence.md).
+enum class HigherRule : std::uint8_t {
+  /// Default: the centre of a lies above the top (highest point) of b, plus the margin. Gives the
+  /// paper's Fig. 1 examples and support from the table, and no support between two boxes that
+  /// stand side by side on the table (unless one is more than twice as tall as the other).
+  CentreAboveTop,
+  /// The centre of a lies above the centre of b, plus the margin (the literal reading).
+  Centre,
+};
+
+struct EvidenceOptions {
+  double contact_distance_m = 0.005;  ///< gap up to which two boxes touch (paper: 0.5 cm)
+  double intersect_depth_m = 0.002;   ///< penetration depth beyond which boxes intersect
+  /// A box axis within this angle of table z is vertical (5 deg).
+  double vertical_angle_rad = 5.0 * std::numbers::pi / 180.0;
+  double higher_margin_m = 0.0;  ///< higher(a,b) needs z_a > z_b + margin (see docs)
+  HigherRule higher_rule = HigherRule::CentreAboveTop;  ///< what z_a and z_b are (see HigherRule)
+  [[nodiscard]] std::string validate() const;  ///< name of the bad field with reason, or empty
+};
+
+/// The kind of a contact (paper, "Evidence Generation": vertex, edge, face), for --explain.
+enum class ContactKind : std::uint8_t { None, Vertex, Edge, Face };
+const char* contact_kind_name(ContactKind k);
+
+/// How a pair was classified, for --explain.
+struct PairEvidence {
+  std::uint32_t a = 0, b = 0;  ///< body indices: 0 = table, i + 1 = objects[i]
+  double distance = 0;         ///< separation (> 0) or -penetration depth (<= 0), metres
+  bool contact = false;
+  bool intersect = false;
+  bool contained = false;                ///< one box inside the other
+  ContactKind kind = ContactKind::None;  ///< for contacts: vertex, edge or face
+  bool exact = true;   ///< false when `distance` is only a lower bound (far pairs)
+  std::string reason;  ///< which classification rule fired, in words
+};
+
+/// Classifies one pair of boxes (indices a, b are copied into the result). The rules, in order:
+/// bounding spheres or the separating-axis gap farther than the contact distance -> nothing;
+/// a positive gap -> exact distance (FCL GJK), contact when <= contact_distance_m; overlapping:
+/// one box inside the other -> intersect (contained); penetration depth (exact, from the 15 SAT
+/// axes) > intersect_depth_m -> intersect; else contact (touching faces have depth 0).
+PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& options,
+                           bool explain = true);
+
+/// stable(o): some box axis within vertical_angle_rad of the table's z axis.
+bool is_stable(const Box& box, const EvidenceOptions& options);
+/// higher(a, b) by options.higher_rule and options.higher_margin_m.
+bool is_higher(const Box& a, const Box& b, const EvidenceOptions& options);
+
+/// The bodies as boxes in the table frame: 0 = the table, i + 1 = object i with `object_poses[i]`.
+std::vector<Box> scene_bodies(const Scene& scene, std::span<const Pose> object_poses);
+
+/// The scene graph evidence of one pose hypothesis. Bodies are indexed 0 = table, i+1 = object i.
+struct SceneEvidence {
+  std::size_t num_bodies = 0;
+  std::vector<std::uint8_t> stable;     ///< per body
+  std::vector<std::uint8_t> hover;      ///< per body
+  std::vector<std::uint8_t> contact;    ///< num_bodies^2, symmetric, zero diagonal
+  std::vector<std::uint8_t> intersect;  ///< num_bodies^2, symmetric, zero diagonal
+  std::vector<std::uint8_t> higher;     ///< num_bodies^2: higher[a*n+b] = a higher than b
+  std::vector<PairEvidence> pairs;      ///< every pair a < b
+  [[nodiscard]] bool at(const std::vector<std::uint8_t>& m, std::size_t a, std::size_t b) const {
+    return m[a * num_bodies + b] != 0;
+  }
+};
+
+/// Evidence for the given object poses (table frame, one per scene object, in order). The table
+/// is stable and never hovers. `explain` fills PairEvidence::reason (off in hot loops).
+SceneEvidence compute_evidence(const Scene& scene, std::span<const Pose> object_poses,
+                               const EvidenceOptions& options, bool explain = false);
+/// Evidence for the scene's own poses.
+SceneEvidence compute_evidence(const Scene& scene, const EvidenceOptions& options,
+                               bool explain = false);
+
+}  // namespace ksmc::scene
