@@ -26,12 +26,15 @@ find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(KsmcOpenCV)  # core, imgproc, calib3d only (docs/startup.md)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)  # PNG/JPEG reading, PNG writing
 
 # Warnings for our own targets only.
 function(ksmc_target_defaults target)
@@ -58,3 +61,6 @@ endif()
 if(KSMC_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Installation and the Debian package (docs/install.md).
+include(KsmcInstall)

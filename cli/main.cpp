@@ -1,56 +1,22 @@
 // ksmc: Markov logic networks and knowledge-supervised MCMC for table-top scenes.
+// This executable holds the MLN commands only; `ksmc scene ...` runs the ksmc-scene executable
+// (cli/scene_dispatch.cpp, docs/startup.md), so check/ground/infer/learn load no OpenCV, FCL or
+// Graphviz.
 #include <CLI/CLI.hpp>
-#include <algorithm>
-#include <iostream>
-#include <string>
 
 #include "cli/commands.hpp"
-
-namespace {
-
-/// Usage errors in the one message form (docs/errors.md): "ksmc infer: error: --method: fast not
-/// in {exact,mcsat,gibbs,map}", named by the deepest subcommand given.
-std::string usage_error(const CLI::App* app, const CLI::Error& e) {
-  std::string name = "ksmc";
-  for (const CLI::App* a = app; a != nullptr;) {
-    const auto subs = a->get_subcommands();
-    a = subs.empty() ? nullptr : subs.front();
-    if (a != nullptr) name += " " + a->get_name();
-  }
-  std::string what = e.what();
-  // CLI::PositiveNumber says "Value 0 not in range 0.000000 to 1797...(310 digits).000000".
-  if (const auto at = what.find(" not in range 0.000000 to 1797"); at != std::string::npos) {
-    what = what.substr(0, at) +
-           " is out of range (expected a positive number; bounds such as --max-seconds also "
-           "take 0)";
-  }
-  return name + ": error: " + what + "\nRun '" + name + " --help' for more information.\n";
-}
-
-}  // namespace
+#include "cli/run_app.hpp"
+#include "cli/scene_dispatch.hpp"
 
 int main(int argc, char** argv) {
   using namespace ksmc::cli;
-  CLI::App app{"ksmc: Markov logic networks and knowledge-supervised MCMC for table-top scenes"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", "ksmc 0.1.0");
-  app.failure_message(usage_error);
+  if (is_scene_command(argc, argv)) return run_scene_executable(argc, argv);
+  CLI::App app{kAppDescription};
   Runner run;
   add_check_command(app, run);
   add_ground_command(app, run);
   add_infer_command(app, run);
   add_learn_command(app, run);
-  add_scene_command(app, run);
-
-  std::vector<std::string> args(argv + 1, argv + argc);
-  args = normalize_arguments(std::move(args));
-  std::reverse(args.begin(), args.end());  // CLI11 takes them reversed
-  try {
-    app.parse(args);
-  } catch (const CLI::ParseError& e) {
-    int code = app.exit(e);
-    return code == 0 ? kOk : kBadInput;
-  }
-  install_interrupt_handler();
-  return run ? run() : kBadInput;
+  add_scene_dispatch(app, run, argc, argv);
+  return run_app(app, run, argc, argv);
 }

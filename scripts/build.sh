@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Configures and builds ksmc in build/ (Release with debug info). Extra arguments go to cmake.
+#   KSMC_TARGETS="ksmc ksmc-scene" scripts/build.sh   builds only those targets (default: all)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${KSMC_BUILD_DIR:-$root/build}
@@ -8,4 +9,6 @@ mkdir -p "$build"
 launcher=()
 if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 cmake -S "$root" -B "$build" -G Ninja "${launcher[@]}" "$@" > "$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
-cmake --build "$build" -j "$jobs"
+targets=()
+for t in ${KSMC_TARGETS:-}; do targets+=(--target "$t"); done
+cmake --build "$build" -j "$jobs" "${targets[@]}"

@@ -1,13 +1,12 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/) with clang in build-fuzz, seeds a corpus from the public
-# MLN corpus and examples/, and runs each target for N seconds.
+# MLN corpus files in tests/data/corpus and examples/, and runs each target for N seconds.
 #   scripts/fuzz.sh [SECONDS] [TARGET ...]   (default 60 s, every target)
 #   KSMC_FUZZ_BUILD_DIR=DIR scripts/fuzz.sh ... (default build-fuzz)
 # Findings (crash-*, leak-*, timeout-*) land in BUILD/findings/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-60}
-shared=${KSMC_SHARED_DIR:-$root/../shared}
 build=${KSMC_FUZZ_BUILD_DIR:-$root/build-fuzz}
 shift || true
 
@@ -20,7 +19,7 @@ ninja -C "$build" -j2 "${targets[@]}"
 seed() {  # seed DIR EXT: copy small files with that extension into DIR (named by content hash)
   local dir=$1 ext=$2
   mkdir -p "$dir"
-  find "$shared/corpus" "$root/examples" "$root/rules" -name "*.$ext" -size -32k 2>/dev/null |
+  find "$root/tests/data/corpus" "$root/examples" "$root/rules" -name "*.$ext" -size -32k 2>/dev/null |
     while read -r f; do cp "$f" "$dir/$(md5sum "$f" | cut -c1-16).$ext"; done
 }
 seed "$build/fuzz-corpus/mln" mln
@@ -28,7 +27,7 @@ seed "$build/fuzz-corpus/db" db
 # model_check_fuzz reads a .mln, a NUL byte and a .db: each model alone, and with the first small
 # evidence file of its folder.
 mkdir -p "$build/fuzz-corpus/model"
-find "$shared/corpus" "$root/examples" "$root/rules" "$root/tests" -name '*.mln' -size -32k 2>/dev/null |
+find "$root/tests/data/corpus" "$root/examples" "$root/rules" "$root/tests" -name '*.mln' -size -32k 2>/dev/null |
   while read -r f; do
     name=$(md5sum "$f" | cut -c1-16)
     cp "$f" "$build/fuzz-corpus/model/$name"

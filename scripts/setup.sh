@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs, only when missing, every Debian package ksmc needs to build, test, benchmark and fuzz.
+# Installs, only when missing, the Debian packages ksmc needs.
+#   scripts/setup.sh          build and run ksmc (what scripts/run_example.sh needs)
+#   scripts/setup.sh --test   also test, benchmark, fuzz, lint and package it (scripts/test.sh)
 # Run as root or with sudo available. Safe to run again: it installs nothing that is present.
 set -euo pipefail
 
@@ -7,19 +9,29 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libboost-dev           # Spirit X3 (grammars)
   libeigen3-dev          # geometry, linear algebra
-  libopencv-dev          # camera model, drawing, images
+  # camera model, PnP, drawing: only the three modules used (libopencv-dev would bring in VTK,
+  # GDAL, Qt, ...; cmake/KsmcOpenCV.cmake finds these without its OpenCVConfig.cmake)
+  libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev
+  libstb-dev             # PNG/JPEG reading, PNG writing (instead of OpenCV's imgcodecs)
   libfcl-dev             # box-box collision and distance
   libcli11-dev           # command line
   nlohmann-json3-dev     # JSON (scene files, reports)
   libfmt-dev             # formatting
   liblbfgspp-dev         # L-BFGS for weight learning
   graphviz libgraphviz-dev   # scene-graph pictures
-  libgtest-dev libgmock-dev googletest  # tests
-  libbenchmark-dev       # benchmarks
-  clang clang-format clang-tidy libclang-rt-dev  # fuzzers, formatting, lint
-  python3                # golden-test runner
   ccache                 # compiler cache (build.sh uses it when present)
 )
+if [ "${1:-}" = "--test" ]; then
+  packages+=(
+    libgtest-dev libgmock-dev googletest  # tests
+    libbenchmark-dev       # benchmarks
+    clang clang-format clang-tidy libclang-rt-dev  # fuzzers, formatting, lint
+    python3                # golden-test runner
+    help2man               # man pages from --help
+    dpkg-dev file          # the .deb package (cpack, dpkg-shlibdeps) and its test
+    strace                 # tests/self_contained_test.sh
+  )
+fi
 
 missing=()
 for p in "${packages[@]}"; do

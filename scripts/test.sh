@@ -3,8 +3,8 @@
 # checks formatting, runs every test through ctest, then a short bounded fuzz run of the parsers.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/scripts/setup.sh"
-"$root/scripts/build.sh"
+"$root/scripts/setup.sh" --test
+"$root/scripts/build.sh" -DKSMC_BUILD_TESTS=ON -DKSMC_BUILD_BENCH=ON
 "$root/scripts/check_format.sh"
 ctest --test-dir "${KSMC_BUILD_DIR:-$root/build}" -j "${KSMC_JOBS:-$(nproc)}" --output-on-failure
 # libFuzzer on the .mln and .db parsers (clang, ASan+UBSan), 10 s each; KSMC_FUZZ_SECONDS=0 skips.

@@ -4,11 +4,12 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "scene/model/camera.hpp"
+#include "scene/render/png.hpp"
 
 namespace ksmc::scene {
 namespace {
@@ -58,8 +59,9 @@ void write_overlay(const Scene& scene, std::span<const Pose> poses, const SceneG
     std::filesystem::path image(cam.image);
     if (image.is_relative() && !scene.path.empty())
       image = std::filesystem::path(scene.path).parent_path() / image;
-    img = cv::imread(image.string(), cv::IMREAD_COLOR);
-    if (img.empty()) throw RenderError("cannot read camera image " + image.string());
+    std::string why;
+    img = read_bgr_image(image.string(), why);
+    if (img.empty()) throw RenderError("cannot read camera image " + image.string() + ": " + why);
   } else {
     img = cv::Mat(cam.height, cam.width, CV_8UC3, cv::Scalar(255, 255, 255));
   }
@@ -102,11 +104,12 @@ void write_overlay(const Scene& scene, std::span<const Pose> poses, const SceneG
                   1, cv::LINE_AA);
   }
   const std::string tmp = path + ".tmp.png";
-  bool ok = false;
-  try {
-    ok = cv::imwrite(tmp, img);
-  } catch (const cv::Exception& e) {
-    ok = false;
+  const std::vector<unsigned char> png = encode_png(img);
+  bool ok = !png.empty();
+  if (ok) {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    ok = static_cast<bool>(out.flush());
   }
   std::error_code ec;
   if (!ok) {

@@ -5,9 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+
+#include "scene/render/png.hpp"
 
 namespace ksmc::scene {
 namespace {
@@ -105,8 +106,8 @@ std::vector<unsigned char> plot_png(const LinePlot& p) {
     cv::circle(img, l + cv::Point(14, 0), 4, colour, cv::FILLED, kAA);
     text(img, p.series[s].name, l + cv::Point(36, 0), 0.45, 0, 1);
   }
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", img, png)) throw std::invalid_argument("plot: PNG encoding failed");
+  std::vector<unsigned char> png = encode_png(img);
+  if (png.empty()) throw std::invalid_argument("plot: PNG encoding failed");
   return png;
 }
 

@@ -18,7 +18,6 @@ import sys
 import tempfile
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-SHARED = os.path.abspath(os.path.join(ROOT, "..", "shared"))
 TIMING_KEYS = {"seconds", "seconds_likelihood", "seconds_prior", "ground_seconds",
                "parse_seconds", "build_seconds", "time", "timings_s"}
 failures = []
@@ -54,7 +53,7 @@ def no_timing_text(text, what):
 
 def main():
     ksmc = os.path.abspath(sys.argv[1])
-    smokers = os.path.join(SHARED, "corpus", "probcog", "test_smokers")
+    smokers = os.path.join(ROOT, "tests", "data", "corpus", "probcog", "test_smokers")
     model = os.path.join(smokers, "wts.smoking.mln")
     db = os.path.join(smokers, "smoking-test-peopleonly.db")
     with tempfile.TemporaryDirectory() as d:

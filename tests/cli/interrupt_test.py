@@ -77,7 +77,7 @@ def main():
         check(os.listdir(out) == [], "infer: no output file left")
 
         # 3. SIGINT while sampling (MC-SAT, many samples).
-        smokers = os.path.join(ROOT, "..", "shared", "corpus", "probcog", "test_smokers")
+        smokers = os.path.join(ROOT, "tests", "data", "corpus", "probcog", "test_smokers")
         code, err, after, running = run_and_signal(
             [ksmc, "infer", os.path.join(smokers, "wts.smoking.mln"), "-e",
              os.path.join(smokers, "smoking-test-peopleonly.db"), "-q", "Smokes,Cancer",

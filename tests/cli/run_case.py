@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Runs one end-to-end CLI case: tests/cli/<case>/{cmd, expected.out, expected.err, expected.code}.
 
-`cmd` is one shell command line run in the case folder with `ksmc` on PATH and the variables
-ROOT (repository) and SHARED (../shared) set. `expected.code` holds the exit code (default 0).
+`cmd` is one shell command line run in the case folder with `ksmc` on PATH and the variable
+ROOT (the repository) set; its input files are in the repository (tests/data, examples, rules).
+`expected.code` holds the exit code (default 0).
 `expected.out` / `expected.err`, when present, are compared after normalization:
   - an `options` file may say `sort` (sort output lines) and/or `round=N` (round every decimal
     number with more than N digits after the point to N digits);
-  - absolute paths of ROOT and SHARED are replaced by $ROOT and $SHARED.
+  - the absolute path of ROOT is replaced by $ROOT.
 With --update, the expectation files are rewritten from the actual output.
 """
 import os
@@ -15,8 +16,8 @@ import subprocess
 import sys
 
 
-def normalize(text, opts, root, shared):
-    text = text.replace(shared, "$SHARED").replace(root, "$ROOT")
+def normalize(text, opts, root):
+    text = text.replace(root, "$ROOT")
     if "round" in opts:
         digits = int(opts["round"])
         def rnd(m):
@@ -34,7 +35,6 @@ def main():
     args = [a for a in args if a != "--update"]
     case_dir, ksmc = os.path.abspath(args[0]), os.path.abspath(args[1])
     root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-    shared = os.path.abspath(os.path.join(root, "..", "shared"))
     opts = {}
     opt_file = os.path.join(case_dir, "options")
     if os.path.exists(opt_file):
@@ -42,12 +42,12 @@ def main():
             key, _, value = word.partition("=")
             opts[key] = value
     cmd = open(os.path.join(case_dir, "cmd")).read().strip()
-    env = dict(os.environ, ROOT=root, SHARED=shared,
+    env = dict(os.environ, ROOT=root,
                PATH=os.path.dirname(ksmc) + os.pathsep + os.environ.get("PATH", ""))
     proc = subprocess.run(["bash", "-c", cmd], cwd=case_dir, env=env, capture_output=True,
                           text=True, timeout=300)
-    out = normalize(proc.stdout, opts, root, shared)
-    err = normalize(proc.stderr, opts, root, shared)
+    out = normalize(proc.stdout, opts, root)
+    err = normalize(proc.stderr, opts, root)
     code_file = os.path.join(case_dir, "expected.code")
     if update:
         open(os.path.join(case_dir, "expected.out"), "w").write(out)

@@ -1,8 +1,9 @@
-// Every `.mln` and `.db` file of the public corpus (KSMC_SHARED_DIR/corpus) either parses
-// without error, or fails only with "not supported yet" errors. The files expected to be
-// rejected are listed below with the construct that rejects them, so a regression in either
-// direction (a supported file starts failing, or an unsupported one is silently accepted)
-// fails the test. Parsed files also round-trip: parse -> print -> parse gives an equal AST.
+// Every `.mln` and `.db` file of the public corpus copied into tests/data/corpus (see
+// tests/data/SOURCES.md) either parses without error, or fails only with "not supported yet"
+// errors. The files expected to be rejected are listed below with the construct that rejects them,
+// so a regression in either direction (a supported file starts failing, or an unsupported one is
+// silently accepted) fails the test. Parsed files also round-trip: parse -> print -> parse gives an
+// equal AST.
 
 #include <gtest/gtest.h>
 
@@ -69,7 +70,7 @@ const std::map<std::string, std::string>& expected_rejections() {
   return table;
 }
 
-fs::path corpus_dir() { return fs::path(KSMC_SHARED_DIR) / "corpus"; }
+fs::path corpus_dir() { return fs::path(KSMC_SOURCE_DIR) / "tests/data/corpus"; }
 
 std::vector<fs::path> files_with(const std::string& ext) {
   std::vector<fs::path> out;

@@ -21,7 +21,7 @@ using testing::network_log_sum;
 using testing::query;
 
 const std::string kData = std::string(KSMC_SOURCE_DIR) + "/tests/engine/ground/data/";
-const std::string kCorpus = std::string(KSMC_SHARED_DIR) + "/corpus/";
+const std::string kCorpus = std::string(KSMC_SOURCE_DIR) + "/tests/data/corpus/";
 
 /// Alchemy-2's groundtruthN.txt: line 1 the number of ground atoms; line 2 the 0-based indices
 /// of the (true) evidence atoms or NOEVIDENCE; line 3 the number of formulas and their weights;

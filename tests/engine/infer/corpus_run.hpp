@@ -16,7 +16,7 @@
 
 namespace ksmc::engine::testing {
 
-inline const std::string kCorpus = std::string(KSMC_SHARED_DIR) + "/corpus/";
+inline const std::string kCorpus = std::string(KSMC_SOURCE_DIR) + "/tests/data/corpus/";
 
 struct Run {
   grammar::SourceManager sources;

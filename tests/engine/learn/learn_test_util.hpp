@@ -13,7 +13,7 @@
 
 namespace ksmc::engine::test {
 
-inline const std::string kCorpus = std::string(KSMC_SHARED_DIR) + "/corpus/";
+inline const std::string kCorpus = std::string(KSMC_SOURCE_DIR) + "/tests/data/corpus/";
 
 struct TrainingSet {
   grammar::SourceManager sources;

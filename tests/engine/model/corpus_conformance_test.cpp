@@ -316,7 +316,7 @@ class Corpus : public ::testing::TestWithParam<CorpusCase> {};
 
 TEST_P(Corpus, ChecksAsListed) {
   const CorpusCase& c = GetParam();
-  const std::string root = std::string(KSMC_SHARED_DIR) + "/corpus/";
+  const std::string root = std::string(KSMC_SOURCE_DIR) + "/tests/data/corpus/";
   grammar::SourceManager sources;
   grammar::Diagnostics diags(grammar::WarningOptions{true, {}, false});
   grammar::ParseOptions popts;

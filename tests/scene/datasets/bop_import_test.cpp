@@ -1,6 +1,7 @@
 // Tests of scene/datasets/bop_import.cpp: mm -> m, model origins off the box centre, the table
 // frame (from cam_R_w2c/cam_t_w2c, from the lowest object, given), visibility, the real samples in
-// ../shared/bop_samples, and one test per malformed variant in tests/data/bop/ (located errors).
+// tests/data/bop_samples (copies of ../shared/bop_samples), and one test per malformed variant in
+// tests/data/bop/ (located errors).
 #include "scene/datasets/bop_import.hpp"
 
 #include <gtest/gtest.h>
@@ -19,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 const std::string kData = std::string(KSMC_SOURCE_DIR) + "/tests/data/bop/";
-const std::string kSamples = std::string(KSMC_SHARED_DIR) + "/bop_samples/";
+const std::string kSamples = std::string(KSMC_SOURCE_DIR) + "/tests/data/bop_samples/";
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
