@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Whole-command grounding timings (reading, building and grounding; the statistics output).
-# Usage: bench/ground.sh path/to/ksmc     Prints one line per case: wall time, peak memory, and
+# Usage: bench/ground.sh path/to/ksmc [CORPUS_DIR]  (the MLN corpus, default ../shared/corpus; its
+# large files are not in the repository). Prints one line per case: wall time, peak memory, and
 # the network's atom and clause counts.
 set -euo pipefail
 ksmc=${1:?usage: bench/ground.sh path/to/ksmc}
-corpus="$(cd "$(dirname "$0")/../.." && pwd)/shared/corpus"
+corpus=${2:-"$(cd "$(dirname "$0")/../.." && pwd)/shared/corpus"}
 run() {
   local name=$1
   shift

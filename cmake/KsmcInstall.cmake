@@ -18,20 +18,23 @@ if(KSMC_HELP2MAN)
   foreach(page ksmc check ground infer learn scene)
     if(page STREQUAL "ksmc")
       set(name ksmc)
-      set(help_option "--help")
+      set(program $<TARGET_FILE:ksmc>)
       set(what "Markov logic networks and knowledge-supervised MCMC for table-top scenes")
     else()
+      # help2man names the page after the program: a two-line wrapper `ksmc-infer` = `ksmc infer`.
       set(name ksmc-${page})
-      set(help_option "${page} --help")
+      set(program ${CMAKE_CURRENT_BINARY_DIR}/man/bin/${name})
+      file(GENERATE OUTPUT ${program}
+           CONTENT "#!/bin/sh\nexec \"$<TARGET_FILE:ksmc>\" ${page} \"$@\"\n"
+           FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                            WORLD_READ WORLD_EXECUTE)
       set(what "the ksmc ${page} command")
     endif()
     set(out ${CMAKE_CURRENT_BINARY_DIR}/man/${name}.1)
     add_custom_command(
       OUTPUT ${out}
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/man
       COMMAND ${KSMC_HELP2MAN} --no-info --no-discard-stderr --name=${what}
-              --help-option=${help_option} --version-option=--version
-              --output=${out} $<TARGET_FILE:ksmc>
+              --version-string=${PROJECT_VERSION} --output=${out} ${program}
       DEPENDS ksmc ksmc-scene
       COMMENT "Man page ${name}.1"
       VERBATIM)

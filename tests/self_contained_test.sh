@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Proves the tests read nothing outside the repository: re-runs every CLI golden case
 # (tests/cli/<case>/) inside a private mount namespace in which ../shared (the reading matter
-# beside the project) is hidden under an empty tmpfs. Also fails when a test source names
-# ../shared or KSMC_SHARED_DIR.
+# beside the project) is hidden under an empty tmpfs. Also fails when a test, script or example
+# names ../shared or KSMC_SHARED_DIR (the benchmarks may: their large inputs are not in the
+# repository, bench/RESULTS.md).
 #   tests/self_contained_test.sh KSMC
 # Needs root for `unshare -m` (CI runs as root); otherwise it is skipped (exit 77, ctest SKIP).
 set -euo pipefail
@@ -10,9 +11,11 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 ksmc=$(realpath "${1:?usage: tests/self_contained_test.sh KSMC}")
 
 cd "$root"
-if git grep -n -I -E '\.\./shared|KSMC_SHARED_DIR|/work/shared' -- tests bench scripts examples \
-  ':!tests/self_contained_test.sh' ':!tests/data/SOURCES.md' ':!*.md' >/tmp/ksmc-shared-refs.$$ 2>/dev/null; then
-  echo "files outside the repository named by tests, benchmarks or scripts:"
+# A quoted path into ../shared, the old KSMC_SHARED_DIR define or the golden runner's old $SHARED.
+pattern='KSMC_SHARED_DIR|[$]SHARED\b|["'"'"'][^"'"'"']*(\.\./shared|/work/shared)'
+if git grep -n -I -E "$pattern" -- tests scripts examples ':!tests/self_contained_test.sh' \
+  ':!*.md' >/tmp/ksmc-shared-refs.$$ 2>/dev/null; then
+  echo "files outside the repository named by tests, scripts or examples:"
   cat /tmp/ksmc-shared-refs.$$
   rm -f /tmp/ksmc-shared-refs.$$
   exit 1

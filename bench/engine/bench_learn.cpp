@@ -17,7 +17,7 @@
 namespace ksmc::engine {
 namespace {
 
-const std::string kCorpus = std::string(KSMC_SHARED_DIR) + "/corpus/";
+const std::string kCorpus = std::string(KSMC_CORPUS_DIR) + "/";
 
 struct Set {
   grammar::SourceManager sources;

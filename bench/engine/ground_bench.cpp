@@ -17,7 +17,7 @@ namespace {
 
 using namespace ksmc;
 
-const std::string kCorpus = std::string(KSMC_SHARED_DIR) + "/corpus/";
+const std::string kCorpus = std::string(KSMC_CORPUS_DIR) + "/";
 
 struct Loaded {
   grammar::SourceManager sources;

@@ -4,4 +4,4 @@ add_executable(bench_grammar parse_bench.cpp)
 ksmc_target_defaults(bench_grammar)
 target_link_libraries(bench_grammar PRIVATE ksmc::grammar benchmark::benchmark)
 target_compile_definitions(bench_grammar PRIVATE
-  KSMC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  KSMC_CORPUS_DIR="${KSMC_BENCH_CORPUS_DIR}")

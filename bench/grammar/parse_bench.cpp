@@ -14,7 +14,7 @@
 namespace {
 
 std::string read(const std::string& rel) {
-  std::ifstream in(std::string(KSMC_SHARED_DIR) + "/corpus/" + rel, std::ios::binary);
+  std::ifstream in(std::string(KSMC_CORPUS_DIR) + "/" + rel, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read corpus file " + rel);
   std::ostringstream ss;
   ss << in.rdbuf();

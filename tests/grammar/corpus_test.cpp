@@ -25,6 +25,9 @@ const std::map<std::string, std::string>& expected_rejections() {
       // Alchemy test input with '|' between literals.
       {"alchemy/exdata/testmln8.mln", "'|'"},
       // LoMRF definite clauses (predicate completion) and successor terms t++.
+      {"lomrf/Examples/Inference/Activity_Recognition/definitions/meeting.mln", "definite clauses"},
+      {"lomrf/Examples/Inference/Activity_Recognition/definitions/moving.mln", "definite clauses"},
+      {"lomrf/Examples/Inference/Activity_Recognition/theory.mln", "successor terms"},
       {"lomrf/Examples/Inference/yale_shooting/theory.mln", "definite clauses"},
       {"lomrf/Examples/Weight_Learning/Activity_Recognition/definitions/meeting.mln",
        "definite clauses"},
@@ -58,6 +61,7 @@ const std::map<std::string, std::string>& expected_rejections() {
       {"rockit/numeric_generic/prog_function.mln", "numeric predicate definitions"},
       {"rockit/numeric_generic/prog_interval.mln", "numeric predicate definitions"},
       {"rockit/numeric_grounding/prog_basic_grounding.mln", "arithmetic terms"},
+      {"rockit/codi/prog.mln", "weight variables ('cconf:'"},
       {"rockit/numeric_temporal/prog1.mln", "weight variables ('weight:'"},
       {"rockit/test_exact_box_alternative/rockit_model.mln", "weight variables ('conf:'"},
       {"rockit/test_exact_box_negative/rockit_model.mln", "weight variables ('conf:'"},
