@@ -20,6 +20,10 @@ namespace ksmc::cli {
 grammar::WarningOptions WarningFlags::options() const {
   grammar::WarningOptions w;
   w.all_off = quiet;
+  // Off by default: `single-variable` fires on ordinary formulas (`Advises(p,s) => Professor(p)`).
+  for (const char* name : {"single-variable"}) {
+    if (std::find(enabled.begin(), enabled.end(), name) == enabled.end()) w.disabled.insert(name);
+  }
   w.disabled.insert(disabled.begin(), disabled.end());
   w.errors = as_errors;
   return w;
@@ -28,8 +32,10 @@ grammar::WarningOptions WarningFlags::options() const {
 void add_warning_flags(CLI::App& cmd, WarningFlags& flags) {
   cmd.add_flag("-w,--no-warnings", flags.quiet, "Do not print warnings");
   cmd.add_option("--Wno", flags.disabled,
-                 "Switch off one warning by name (e.g. mixed-and-or, unused-predicate, "
-                 "single-variable); repeatable");
+                 "Switch off one warning by name (e.g. mixed-and-or, unused-predicate); "
+                 "repeatable");
+  cmd.add_option("--W", flags.enabled,
+                 "Switch on a warning that is off by default (single-variable); repeatable");
   cmd.add_flag("--Werror", flags.as_errors, "Treat warnings as errors");
 }
 

@@ -28,6 +28,7 @@ using Runner = std::function<int()>;
 struct WarningFlags {
   bool quiet = false;
   std::vector<std::string> disabled;
+  std::vector<std::string> enabled;  ///< warnings that are off by default, switched on (--W)
   bool as_errors = false;
   [[nodiscard]] grammar::WarningOptions options() const;
 };

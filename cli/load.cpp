@@ -48,7 +48,21 @@ std::optional<Loaded> load_model(const LoadRequest& request, grammar::SourceMana
     }
     out.evidence.push_back(std::move(*db));
   }
-  if (diags.has_errors()) return std::nullopt;
+  if (diags.has_errors()) {
+    // Parser recovery: the statements that parsed are still built, so that type and arity
+    // errors elsewhere are reported in the same run. Errors that may only follow from a
+    // statement lost to a syntax error (an undeclared name) are left out.
+    grammar::Diagnostics later(grammar::WarningOptions{true, {}, false});
+    engine::build_model(out.mln, out.evidence, later, request.build);
+    for (const grammar::Diagnostic& d : later.sorted()) {
+      if (d.severity != grammar::Severity::Error ||
+          d.message.find("undeclared") != std::string::npos) {
+        continue;
+      }
+      diags.error(d.loc, d.message).notes = d.notes;
+    }
+    return std::nullopt;
+  }
   out.parse_seconds = seconds_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
   auto built = engine::build_model(out.mln, out.evidence, diags, request.build);

@@ -283,10 +283,19 @@ std::optional<ScanError> check_mln_statement(std::string_view s, StatementRange 
         return ScanError{i, "unknown character ':'"};
       case '[':
         return ScanError{i, "arithmetic terms ('[x+1]', RockIt) are not supported yet"};
-      case '|':
-        return ScanError{i,
-                         "'|' (RockIt cardinality constraints '|x| ... <= n') is not supported "
-                         "yet; write a disjunction with 'v'"};
+      case '|': {
+        // `|x| F <= n` (RockIt) counts the true groundings of F over x; elsewhere a '|' is
+        // most likely meant as "or".
+        std::size_t k = skip_space(s, i + 1, e);
+        std::size_t w = k < e && is_ident_char(s[k]) ? ident_end(s, k, e) : k;
+        if (w > k && skip_space(s, w, e) < e && s[skip_space(s, w, e)] == '|') {
+          return ScanError{i,
+                           "cardinality constraints ('|x| F <= n', RockIt) are not supported "
+                           "yet; for n = 1 write the hard formula 'F ^ F2 => x = x2.', where "
+                           "F2 is F with x renamed to a new variable x2"};
+        }
+        return ScanError{i, "'|' is not a connective; write 'v' for a disjunction"};
+      }
       case '+':
       case '-':
         if (i + 1 < e && s[i + 1] == c) {

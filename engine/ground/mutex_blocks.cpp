@@ -1,6 +1,8 @@
-// Mutex blocks: a predicate argument marked `!` (exactly one) or `?` (at most one) splits the
-// predicate's atoms into blocks, one per assignment of the other arguments.
+// Mutex blocks: predicate arguments marked `!` (exactly one) or `?` (at most one) split the
+// predicate's atoms into blocks, one per assignment of the other arguments; with several marked
+// arguments a block runs over all their combinations (Alchemy's semantics).
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <unordered_set>
 #include <utility>
@@ -11,55 +13,87 @@ namespace ksmc::engine::detail {
 
 namespace {
 
-/// The one constrained argument of p; -1 when none; -2 (with an error) when several.
-int mutex_arg(GroundRun& run, PredId p) {
+/// The marked arguments of p (empty when none). Several marked arguments form one block per
+/// assignment of the unmarked ones, as in Alchemy (zzcreateBlocks); mixing `!` and `?` in one
+/// predicate is an error (nullopt).
+std::optional<std::vector<std::size_t>> mutex_args(GroundRun& run, PredId p) {
   const PredicateInfo& info = run.model.predicate(p);
-  int arg = -1;
+  std::vector<std::size_t> args;
   for (std::size_t a = 0; a < info.arity(); ++a) {
     if (info.arg_constraints[a] == ArgConstraint::None) continue;
-    if (arg >= 0) {
-      run.diags.error(info.decl, "not supported yet: predicate " + info.name +
-                                     " has more than one mutex argument (`!` or `?`)");
-      return -2;
+    if (!args.empty() && info.arg_constraints[a] != info.arg_constraints[args.front()]) {
+      run.diags.error(info.decl,
+                      "not supported yet: predicate " + info.name + " mixes `!` and `?` arguments");
+      return std::nullopt;
     }
-    arg = static_cast<int>(a);
+    args.push_back(a);
   }
-  return arg;
+  return args;
 }
 
+/// The atom keys of a predicate are sum(arg_i * stride_i); a block fixes the unmarked
+/// arguments and runs over every combination of the marked ones.
 struct BlockShape {
-  std::uint64_t stride = 0;  ///< stride of the mutex argument
-  std::uint64_t dom = 0;     ///< its domain size
-  std::uint64_t outer = 0;   ///< number of assignments of the arguments before it
+  std::vector<std::uint64_t> stride, dom;            ///< marked arguments
+  std::vector<std::uint64_t> free_stride, free_dom;  ///< unmarked arguments
+  std::uint64_t size = 1;                            ///< atoms per block (product of dom)
+  std::uint64_t blocks = 1;                          ///< number of blocks (product of free_dom)
   [[nodiscard]] std::uint64_t base_of(std::uint64_t key) const {
-    return key - ((key / stride) % dom) * stride;
+    for (std::size_t i = 0; i < stride.size(); ++i) key -= ((key / stride[i]) % dom[i]) * stride[i];
+    return key;
   }
-  [[nodiscard]] std::uint64_t num_blocks() const { return outer * stride; }
-  /// Base key of block number i (0 <= i < num_blocks()).
-  [[nodiscard]] std::uint64_t base(std::uint64_t i) const {
-    return (i / stride) * dom * stride + i % stride;
+  /// Key of the j-th atom (0 <= j < size) of the block at `base`.
+  [[nodiscard]] std::uint64_t member(std::uint64_t base, std::uint64_t j) const {
+    for (std::size_t i = stride.size(); i-- > 0;) {
+      base += (j % dom[i]) * stride[i];
+      j /= dom[i];
+    }
+    return base;
+  }
+  [[nodiscard]] std::uint64_t num_blocks() const { return size == 0 ? 0 : blocks; }
+  /// Base key of block number b (0 <= b < num_blocks()).
+  [[nodiscard]] std::uint64_t base(std::uint64_t b) const {
+    std::uint64_t key = 0;
+    for (std::size_t i = free_stride.size(); i-- > 0;) {
+      key += (b % free_dom[i]) * free_stride[i];
+      b /= free_dom[i];
+    }
+    return key;
   }
 };
 
-BlockShape shape_of(const GroundRun& run, PredId p, int arg) {
+BlockShape shape_of(const GroundRun& run, PredId p, const std::vector<std::size_t>& marked) {
   BlockShape s;
   const PredicateInfo& info = run.model.predicate(p);
-  s.stride = run.table.atoms().stride(p, static_cast<std::size_t>(arg));
-  s.dom = run.model.type(info.arg_types[static_cast<std::size_t>(arg)]).domain.size();
-  const std::uint64_t n = run.table.atoms().num_atoms(p);
-  // A later argument with an empty domain makes the stride 0 (and the predicate atom-less).
-  s.outer = s.dom == 0 || s.stride == 0 ? 0 : n / (s.dom * s.stride);
+  for (std::size_t a = 0; a < info.arity(); ++a) {
+    const std::uint64_t stride = run.table.atoms().stride(p, a);
+    const std::uint64_t dom = run.model.type(info.arg_types[a]).domain.size();
+    if (std::find(marked.begin(), marked.end(), a) != marked.end()) {
+      s.stride.push_back(stride);
+      s.dom.push_back(dom);
+      s.size *= dom;
+    } else {
+      s.free_stride.push_back(stride);
+      s.free_dom.push_back(dom);
+      s.blocks *= dom;
+    }
+  }
+  // An empty domain anywhere leaves the predicate without atoms.
+  if (run.table.atoms().num_atoms(p) == 0) s.size = 0;
   return s;
 }
 
-/// "P(A,_)": the block of `base` with the mutex argument shown as `_`.
-std::string block_text(const GroundRun& run, PredId p, int arg, std::uint64_t base) {
+/// "P(A,_)": the block of `base` with the marked arguments shown as `_`.
+std::string block_text(const GroundRun& run, PredId p, const std::vector<std::size_t>& marked,
+                       std::uint64_t base) {
   std::vector<ConstId> args;
   run.table.atoms().args_of(p, base, args);
   std::string s = run.model.predicate(p).name + "(";
   for (std::size_t a = 0; a < args.size(); ++a) {
     if (a > 0) s += ',';
-    s += static_cast<int>(a) == arg ? std::string("_") : run.model.constants.name(args[a]);
+    s += std::find(marked.begin(), marked.end(), a) != marked.end()
+             ? std::string("_")
+             : run.model.constants.name(args[a]);
   }
   return s + ")";
 }
@@ -72,15 +106,15 @@ bool fix_mutex_blocks(GroundRun& run) {
     const PredId p = make_id<PredId>(pi);
     const PredicateInfo& info = run.model.predicate(p);
     if (!info.has_mutex()) continue;
-    const int arg = mutex_arg(run, p);
-    if (arg == -2) {
+    const auto marked = mutex_args(run, p);
+    if (!marked) {
       ok = false;
       continue;
     }
+    const std::vector<std::size_t>& arg = *marked;
     const BlockShape shape = shape_of(run, p, arg);
-    if (shape.dom == 0) continue;
-    const bool exactly =
-        info.arg_constraints[static_cast<std::size_t>(arg)] == ArgConstraint::ExactlyOne;
+    if (shape.size == 0) continue;
+    const bool exactly = info.arg_constraints[arg.front()] == ArgConstraint::ExactlyOne;
     const bool closed = run.table.closed_world(p);
     std::vector<std::pair<std::uint64_t, std::uint64_t>> group;  // (base, key)
     for (std::uint64_t k : run.table.explicit_keys(p)) group.emplace_back(shape.base_of(k), k);
@@ -118,8 +152,8 @@ bool fix_mutex_blocks(GroundRun& run) {
       }
       if (trues.size() == 1) {
         covered.insert(base);
-        for (std::uint64_t d = 0; d < shape.dom; ++d) {
-          const std::uint64_t k = base + d * shape.stride;
+        for (std::uint64_t d = 0; d < shape.size; ++d) {
+          const std::uint64_t k = shape.member(base, d);
           if (k == trues[0]) continue;
           if (run.table.value(p, run.table.get(p, k)) == Value::False) continue;
           run.table.set(p, k, kStateFalse);
@@ -128,7 +162,7 @@ bool fix_mutex_blocks(GroundRun& run) {
         }
         continue;
       }
-      const std::uint64_t open = closed ? unknown : shape.dom - falses;
+      const std::uint64_t open = closed ? unknown : shape.size - falses;
       if (open > 0) {
         covered.insert(base);
       } else if (exactly) {
@@ -165,14 +199,13 @@ bool create_mutex_blocks(GroundRun& run) {
     const PredId p = make_id<PredId>(pi);
     const PredicateInfo& info = run.model.predicate(p);
     if (!info.has_mutex()) continue;
-    int arg = -1;
+    std::vector<std::size_t> arg;
     for (std::size_t a = 0; a < info.arity(); ++a) {
-      if (info.arg_constraints[a] != ArgConstraint::None) arg = static_cast<int>(a);
+      if (info.arg_constraints[a] != ArgConstraint::None) arg.push_back(a);
     }
     const BlockShape shape = shape_of(run, p, arg);
-    if (shape.dom == 0) continue;
-    const bool exactly =
-        info.arg_constraints[static_cast<std::size_t>(arg)] == ArgConstraint::ExactlyOne;
+    if (shape.size == 0) continue;
+    const bool exactly = info.arg_constraints[arg.front()] == ArgConstraint::ExactlyOne;
     std::vector<std::uint64_t> bases;
     if (run.table.closed_world(p)) {
       for (std::uint64_t k : run.table.explicit_keys(p)) {
@@ -197,8 +230,8 @@ bool create_mutex_blocks(GroundRun& run) {
     for (std::uint64_t base : bases) {
       atoms.clear();
       bool has_true = false;
-      for (std::uint64_t d = 0; d < shape.dom; ++d) {
-        const std::uint64_t k = base + d * shape.stride;
+      for (std::uint64_t d = 0; d < shape.size; ++d) {
+        const std::uint64_t k = shape.member(base, d);
         const Value v = run.table.value(p, run.table.get(p, k));
         if (v == Value::True) has_true = true;
         if (v == Value::Unknown) atoms.push_back(run.builder.create(p, k));

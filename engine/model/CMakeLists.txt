@@ -1,6 +1,7 @@
 add_library(ksmc_model
   model.cpp
   normal_form.cpp
+  alchemy_cnf.cpp
   builder.cpp
   declarations.cpp
   formula_builder.cpp

@@ -27,10 +27,7 @@ std::optional<BuiltModel> build_model(const ast::MlnFile& mln,
         detail::add_predicate(ctx, s.predicate);
         break;
       case ast::Statement::Kind::Function:
-        diags.error(
-            s.function.loc,
-            fmt::format("function declaration '{} {}(...)': functions are not supported yet",
-                        s.function.return_type, s.function.name));
+        detail::add_function(ctx, s.function);
         break;
       case ast::Statement::Kind::Formula:
         break;
@@ -90,7 +87,11 @@ std::optional<std::vector<QueryPattern>> resolve_query(const Model& model,
   for (const ast::QueryItem& item : items) {
     auto p = model.find_predicate(item.predicate);
     if (!p) {
-      diags.error(item.loc, fmt::format("unknown predicate '{}' in query", item.predicate));
+      std::string msg = fmt::format("unknown predicate '{}' in query", item.predicate);
+      if (auto close = detail::closest_predicate(model, item.predicate)) {
+        msg += fmt::format("; did you mean '{}'?", model.predicate(*close).name);
+      }
+      diags.error(item.loc, msg);
       continue;
     }
     QueryPattern q;

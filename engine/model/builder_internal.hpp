@@ -70,6 +70,9 @@ class BuildContext {
 void add_domain(BuildContext& ctx, const ast::DomainDecl& decl);
 /// `p(t1, t2!)`: new, duplicate (warning) or conflicting (error) declaration.
 void add_predicate(BuildContext& ctx, const ast::PredicateDecl& decl);
+/// Alchemy `type f(t1, t2)`: the closed-world predicate f(type, t1, t2) with at most one true
+/// atom per argument tuple (PredicateInfo::function).
+void add_function(BuildContext& ctx, const ast::FunctionDecl& decl);
 
 /// Evaluates a weight expression; nullopt after a located error. `log(0)` is -inf.
 std::optional<double> evaluate_weight(const ast::Expr& e, grammar::Diagnostics& diags);
@@ -83,6 +86,10 @@ void expand_formula(BuildContext& ctx, PendingFormula&& pending, std::vector<Wei
 
 /// One evidence database; nullopt when it had errors.
 std::optional<Database> build_database(BuildContext& ctx, const ast::Database& db);
+
+/// The declared predicate whose name is nearest to `name` (same letters in another case, or
+/// an edit distance of 1, 2 from six letters on), for "did you mean".
+std::optional<PredId> closest_predicate(const Model& model, const std::string& name);
 
 /// "P(A,B)" for messages.
 std::string atom_text(const std::string& pred, const std::vector<std::string>& args);

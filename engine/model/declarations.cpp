@@ -79,18 +79,46 @@ bool BuildContext::add_constant(TypeId t, ConstId c, SourceLoc use, bool declari
   return true;
 }
 
+std::optional<PredId> closest_predicate(const Model& model, const std::string& name) {
+  const std::string key = lower(name);
+  for (std::size_t i = 0; i < model.predicates.size(); ++i) {
+    if (lower(model.predicates[i].name) == key) return make_id<PredId>(i);
+  }
+  // Edit distance (case-insensitive) at most 1 for short names, 2 from 6 letters on.
+  const std::size_t limit = key.size() >= 6 ? 2 : 1;
+  std::optional<PredId> best;
+  std::size_t best_d = limit + 1;
+  for (std::size_t i = 0; i < model.predicates.size(); ++i) {
+    const std::string other = lower(model.predicates[i].name);
+    std::vector<std::size_t> row(other.size() + 1);
+    for (std::size_t j = 0; j <= other.size(); ++j) row[j] = j;
+    for (std::size_t a = 1; a <= key.size(); ++a) {
+      std::size_t diag = row[0];
+      row[0] = a;
+      for (std::size_t j = 1; j <= other.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (key[a - 1] != other[j - 1])});
+        diag = up;
+      }
+    }
+    if (row.back() < best_d) {
+      best_d = row.back();
+      best = make_id<PredId>(i);
+    }
+  }
+  return best;
+}
+
 std::optional<PredId> BuildContext::lookup_predicate(const std::string& name, SourceLoc loc,
                                                      const std::string& what) {
   if (auto p = model.find_predicate(name)) return p;
   std::string msg = fmt::format("{}undeclared predicate '{}'", what, name);
-  const std::string key = lower(name);
-  for (const PredicateInfo& p : model.predicates) {
-    if (lower(p.name) == key) {
-      msg += fmt::format("; did you mean '{}'?", p.name);
-      Diagnostic& d = diags_.error(loc, msg);
-      d.notes.push_back({p.decl, fmt::format("'{}' is declared here", p.name)});
-      return std::nullopt;
-    }
+  if (auto close = closest_predicate(model, name)) {
+    const PredicateInfo& p = model.predicate(*close);
+    msg += fmt::format("; did you mean '{}'?", p.name);
+    Diagnostic& d = diags_.error(loc, msg);
+    d.notes.push_back({p.decl, fmt::format("'{}' is declared here", p.name)});
+    return std::nullopt;
   }
   diags_.error(loc, msg);
   return std::nullopt;
@@ -139,6 +167,33 @@ void add_domain(BuildContext& ctx, const ast::DomainDecl& decl) {
     }
     ctx.add_constant(t, ctx.model.constants.intern(term.name), term.loc, true);
   }
+}
+
+void add_function(BuildContext& ctx, const ast::FunctionDecl& decl) {
+  if (auto existing = ctx.model.find_predicate(decl.name)) {
+    Diagnostic& d = ctx.diags().error(
+        decl.loc, fmt::format("function '{}' has the name of a predicate or function declared "
+                              "before",
+                              decl.name));
+    d.notes.push_back({ctx.model.predicate(*existing).decl, "declared here"});
+    return;
+  }
+  PredicateInfo info;
+  info.name = decl.name;
+  info.function = true;
+  info.closed_world_decl = true;
+  info.decl = decl.loc;
+  info.arg_types.push_back(ctx.type_for(decl.return_type, decl.loc));
+  info.arg_constraints.push_back(ArgConstraint::AtMostOne);
+  for (const std::string& t : decl.arg_types) {
+    info.arg_types.push_back(ctx.type_for(t, decl.loc));
+    info.arg_constraints.push_back(ArgConstraint::None);
+  }
+  PredId id = make_id<PredId>(ctx.model.predicates.size());
+  ctx.model.predicates.push_back(std::move(info));
+  ctx.model.predicate_index.emplace(decl.name, id);
+  // Used or not, a function is no predicate the user could forget.
+  ctx.pred_used.push_back(true);
 }
 
 void add_predicate(BuildContext& ctx, const ast::PredicateDecl& decl) {

@@ -48,11 +48,14 @@ bool check_mutex(BuildContext& ctx, const Database& db) {
     const EvidenceAtom& a = db.atoms[i];
     if (a.truth != EvidenceAtom::Truth::True) continue;
     const PredicateInfo& info = ctx.model.predicate(a.pred);
-    for (std::size_t pos = 0; pos < info.arity(); ++pos) {
-      if (info.arg_constraints[pos] == ArgConstraint::None) continue;
+    if (!info.has_mutex()) continue;
+    {
+      // The block: the other arguments fixed, every marked argument free (Alchemy's
+      // zzcreateBlocks: one block per assignment of the unmarked arguments).
       std::vector<ConstId> key = a.args;
-      key[pos] = invalid_id<ConstId>();
-      key.push_back(make_id<ConstId>(pos));
+      for (std::size_t pos = 0; pos < info.arity(); ++pos) {
+        if (info.arg_constraints[pos] != ArgConstraint::None) key[pos] = invalid_id<ConstId>();
+      }
       auto [it, fresh] = block_of.emplace(std::make_pair(index(a.pred), key), i);
       if (fresh) continue;
       const EvidenceAtom& prev = db.atoms[it->second];
@@ -85,16 +88,42 @@ std::optional<Database> build_database(BuildContext& ctx, const ast::Database& d
   // (pred, args) -> index into out.atoms, for contradictions.
   std::map<std::pair<std::uint32_t, std::vector<ConstId>>, std::size_t> index_of;
 
-  for (const ast::EvidenceAtom& a : db.atoms) {
-    if (a.is_function) {
-      ctx.diags().error(a.loc, fmt::format("function mapping '{} = {}(...)': functions are not "
-                                           "supported yet",
-                                           a.function_value.name, a.predicate));
+  for (const ast::EvidenceAtom& given : db.atoms) {
+    auto p = ctx.lookup_predicate(given.predicate, given.loc,
+                                  given.is_function ? "mapping of " : "evidence for ");
+    if (!p) {
       ok = false;
       continue;
     }
-    auto p = ctx.lookup_predicate(a.predicate, a.loc, "evidence for ");
-    if (!p || !ctx.check_arity(*p, a.args.size(), a.loc, "evidence: ")) {
+    // A function mapping `V = f(A, B)` is the true atom f(V, A, B) of the function's predicate.
+    ast::EvidenceAtom mapped;
+    if (given.is_function != ctx.model.predicate(*p).function) {
+      const PredicateInfo& fp = ctx.model.predicate(*p);
+      ctx.diags().error(given.loc,
+                        given.is_function
+                            ? fmt::format("'{}' is a predicate, not a function; write '{}(...)'",
+                                          fp.name, fp.name)
+                            : fmt::format("'{}' is a function; write its mapping as "
+                                          "'VALUE = {}(...)'",
+                                          fp.name, fp.name));
+      ok = false;
+      continue;
+    }
+    if (given.is_function) {
+      const PredicateInfo& fp = ctx.model.predicate(*p);
+      if (given.args.size() + 1 != fp.arity()) {
+        Diagnostic& d = ctx.diags().error(
+            given.loc, fmt::format("function '{}' takes {} argument{} but is given {}", fp.name,
+                                   fp.arity() - 1, fp.arity() == 2 ? "" : "s", given.args.size()));
+        d.notes.push_back({fp.decl, fmt::format("'{}' is declared here", fp.name)});
+        ok = false;
+        continue;
+      }
+      mapped = given;
+      mapped.args.insert(mapped.args.begin(), given.function_value);
+    }
+    const ast::EvidenceAtom& a = given.is_function ? mapped : given;
+    if (!ctx.check_arity(*p, a.args.size(), a.loc, "evidence: ")) {
       ok = false;
       continue;
     }

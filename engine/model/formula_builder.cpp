@@ -55,6 +55,7 @@ class Converter {
           fail(f.loc, "an equality needs exactly two terms");
           return out;
         }
+        const std::size_t first_local = local_functions_.size();
         EqSide sides[2];
         for (int i = 0; i < 2; ++i) {
           const ast::Term& t = f.args[i];
@@ -68,9 +69,9 @@ class Converter {
           n.op = Op::Not;
           n.loc = f.loc;
           n.children.push_back(std::move(out));
-          return n;
+          return wrap_local(std::move(n), first_local);
         }
-        return out;
+        return wrap_local(std::move(out), first_local);
       }
       case Kind::Not:
       case Kind::And:
@@ -198,9 +199,7 @@ class Converter {
   Term term_of(const ast::Term& t, std::optional<TypeId> type) {
     switch (t.kind) {
       case ast::Term::Kind::Function:
-        fail(t.loc,
-             fmt::format("function term '{}(...)': functions are not supported yet", t.name));
-        return Term::constant(ctx_.model.constants.intern(t.name));
+        return function_term(t, type);
       case ast::Term::Kind::Constant: {
         ConstId c = ctx_.model.constants.intern(t.name);
         if (type && !ctx_.add_constant(*type, c, t.loc)) failed_ = true;
@@ -251,7 +250,116 @@ class Converter {
     return Term::var(*id);
   }
 
+  /// A function term f(a...) is a fresh variable v of f's return type with the literal
+  /// f(v, a...) as an antecedent: of the whole formula (Alchemy's funcVar replacement), or, when
+  /// an argument is a quantified variable, of the atom inside the quantifier
+  /// (`FORALL v (f(v, a) => atom)`, see wrap_local).
+  Term function_term(const ast::Term& t, std::optional<TypeId> type) {
+    auto p = ctx_.model.find_predicate(t.name);
+    if (!p || !ctx_.model.predicate(*p).function) {
+      if (p) {
+        Diagnostic& d = ctx_.diags().error(
+            t.loc,
+            fmt::format("'{}' is a predicate, not a function, so it cannot be a term", t.name));
+        d.notes.push_back({ctx_.model.predicate(*p).decl, "declared here"});
+        failed_ = true;
+      } else {
+        fail(t.loc, fmt::format("undeclared function '{}' (declare it as 'type {}(types)')", t.name,
+                                t.name));
+      }
+      return Term::constant(ctx_.model.constants.intern(t.name));
+    }
+    const PredicateInfo info = ctx_.model.predicate(*p);
+    if (info.arity() != t.args.size() + 1) {
+      Diagnostic& d = ctx_.diags().error(
+          t.loc, fmt::format("function '{}' takes {} argument{} but is given {}", t.name,
+                             info.arity() - 1, info.arity() == 2 ? "" : "s", t.args.size()));
+      d.notes.push_back({info.decl, fmt::format("'{}' is declared here", t.name)});
+      failed_ = true;
+      return Term::constant(ctx_.model.constants.intern(t.name));
+    }
+    Formula lit;
+    lit.op = Op::Atom;
+    lit.pred = *p;
+    lit.loc = t.loc;
+    lit.terms.push_back(Term::var(0));  // the value, set below
+    bool local = false;
+    for (std::size_t i = 0; i < t.args.size(); ++i) {
+      Term a = term_of(t.args[i], info.arg_types[i + 1]);
+      if (a.kind == Term::Kind::Variable && info_[a.id].bound) local = true;
+      lit.terms.push_back(a);
+    }
+    const std::uint32_t v = new_variable(fmt::format("fv{}_{}", ++function_vars_, t.name));
+    VarInfo& vi = info_[v];
+    vi.type = info.arg_types[0];
+    vi.typed_at = t.loc;
+    vi.first_use = t.loc;
+    vi.uses = 2;
+    vi.bound = local;
+    lit.terms[0] = Term::var(v);
+    if (type && *type != info.arg_types[0]) {
+      fail(t.loc,
+           fmt::format("function '{}' returns type '{}' but type '{}' is needed here", t.name,
+                       ctx_.model.type(info.arg_types[0]).name, ctx_.model.type(*type).name));
+    }
+    ctx_.pred_used[index(*p)] = true;
+    (local ? local_functions_ : top_functions_).push_back(std::move(lit));
+    return Term::var(v);
+  }
+
+  /// `FORALL v... (f(v, ...) ^ ... => lit)` for the function literals from `first` on.
+  Formula wrap_local(Formula lit, std::size_t first) {
+    if (local_functions_.size() == first) return lit;
+    Formula q;
+    q.op = Op::Forall;
+    q.loc = lit.loc;
+    Formula imp;
+    imp.op = Op::Implies;
+    imp.loc = lit.loc;
+    imp.children.push_back(conjunction(local_functions_, first));
+    for (std::size_t i = first; i < local_functions_.size(); ++i) {
+      q.bound.push_back(local_functions_[i].terms[0].id);
+    }
+    local_functions_.resize(first);
+    imp.children.push_back(std::move(lit));
+    q.children.push_back(std::move(imp));
+    return q;
+  }
+
+ public:
+  /// The formula with the top-level function antecedents (`f(v, x) => formula`); `*` paths
+  /// move one level down.
+  Formula with_functions(Formula f) {
+    if (top_functions_.empty()) return f;
+    Formula imp;
+    imp.op = Op::Implies;
+    imp.loc = f.loc;
+    imp.children.push_back(conjunction(top_functions_, 0));
+    imp.children.push_back(std::move(f));
+    for (auto& path : pending_.star_paths) path.insert(path.begin(), 1);
+    return imp;
+  }
+
+ private:
+  static Formula conjunction(const std::vector<Formula>& lits, std::size_t first) {
+    if (lits.size() == first + 1) return lits[first];
+    Formula a;
+    a.op = Op::And;
+    a.loc = lits[first].loc;
+    a.children.assign(lits.begin() + static_cast<std::ptrdiff_t>(first), lits.end());
+    return a;
+  }
+
   Formula convert_atom(const ast::Formula& f) {
+    const std::size_t first_local = local_functions_.size();
+    Formula out = convert_plain_atom(f);
+    if (local_functions_.size() > first_local && f.star) {
+      fail(f.loc, "'*' on an atom with a function of a quantified variable is not supported");
+    }
+    return wrap_local(std::move(out), first_local);
+  }
+
+  Formula convert_plain_atom(const ast::Formula& f) {
     ++literals_;
     Formula out;
     out.op = Op::Atom;
@@ -265,6 +373,13 @@ class Converter {
     ctx_.pred_used[index(*p)] = true;
     out.pred = *p;
     const PredicateInfo& info = ctx_.model.predicate(*p);
+    if (info.function) {
+      fail(f.loc, fmt::format("'{}' is a function, not a predicate; use it as a term, e.g. "
+                              "'x = {}(...)'",
+                              f.predicate, f.predicate));
+      out.op = Op::True;
+      return out;
+    }
     for (std::size_t i = 0; i < f.args.size(); ++i) {
       out.terms.push_back(term_of(f.args[i], info.arg_types[i]));
     }
@@ -279,6 +394,9 @@ class Converter {
   std::vector<std::vector<std::pair<std::string, std::uint32_t>>> scopes_;
   std::vector<PendingEquality> equalities_;
   std::vector<std::uint32_t> path_;
+  std::vector<Formula> top_functions_;    ///< antecedents of the whole formula
+  std::vector<Formula> local_functions_;  ///< antecedents of the atom being converted
+  int function_vars_ = 0;
   int literals_ = 0;  ///< atoms and equalities
   bool failed_ = false;
 };
@@ -295,7 +413,7 @@ std::optional<PendingFormula> build_formula(BuildContext& ctx, const ast::Formul
   wf.fixed = decl.fixed;
   wf.has_weight = decl.has_weight;
   Converter conv(ctx, wf, pending);
-  wf.formula = conv.convert(decl.formula);
+  wf.formula = conv.with_functions(conv.convert(decl.formula));
   conv.finish();
 
   bool weight_ok = true;

@@ -45,6 +45,10 @@ struct PredicateInfo {
   std::vector<TypeId> arg_types;
   std::vector<ArgConstraint> arg_constraints;  ///< same length as arg_types
   bool closed_world_decl = false;              ///< Tuffy `*pred(...)`
+  /// An Alchemy function `type f(types)`, kept as the closed-world predicate
+  /// f(value, args...) whose true atoms are the `.db` mappings `value = f(args)`; a formula's
+  /// function term f(x) is a fresh variable v with the antecedent f(v, x) (see builder.hpp).
+  bool function = false;
   SourceLoc decl;
   [[nodiscard]] std::size_t arity() const { return arg_types.size(); }
   [[nodiscard]] bool has_mutex() const {

@@ -111,11 +111,7 @@ Formula nnf(const Formula& f, bool negate) {
 }
 
 using Clause = std::vector<Formula>;
-
-bool is_negation_of(const Formula& a, const Formula& b) {
-  return (a.op == Op::Not && a.children.front() == b) ||
-         (b.op == Op::Not && b.children.front() == a);
-}
+using detail::is_negation_of;
 
 /// Clauses of an NNF formula (before duplicate/tautology clean-up).
 std::vector<Clause> clauses_of(const Formula& f) {
@@ -274,6 +270,13 @@ void print(const Model& model, const WeightedFormula& wf, const Formula& f, std:
 
 }  // namespace
 
+bool detail::is_negation_of(const Formula& a, const Formula& b) {
+  return (a.op == Op::Not && a.children.front() == b) ||
+         (b.op == Op::Not && b.children.front() == a);
+}
+
+std::vector<std::vector<Formula>> detail::distribute(const Formula& nnf) { return clauses_of(nnf); }
+
 std::string print_constant(const std::string& name) {
   if (plain_constant_name(name)) return name;
   std::string out = "\"";
@@ -314,31 +317,31 @@ Model split_weights_over_clauses(const Model& model) {
   Model out = model;
   out.formulas.clear();
   for (const WeightedFormula& wf : model.formulas) {
-    std::vector<Formula> clauses = to_cnf(wf.formula);
-    // A tautology has no clauses and contributes a constant factor: it is dropped.
-    const double share = clauses.empty() ? 0.0 : wf.weight / static_cast<double>(clauses.size());
-    for (Formula& clause : clauses) {
+    std::vector<Variable> variables = wf.variables;
+    AlchemyClauses ac = alchemy_clauses(model, wf.formula, wf.hard, variables);
+    const double share = ac.count == 0 ? 0.0 : wf.weight / static_cast<double>(ac.count);
+    for (AlchemyClause& clause : ac.clauses) {
       WeightedFormula c;
       c.hard = wf.hard;
       c.fixed = wf.fixed;
       c.has_weight = wf.has_weight;
-      c.weight = wf.hard ? wf.weight : share;
+      c.weight = wf.hard ? wf.weight : clause.factor * share;
       c.loc = wf.loc;
       c.source_index = wf.source_index;
       c.expansion = wf.expansion;
       c.text = wf.text;
       // Keep only the variables the clause uses (Alchemy grounds each clause over its own
       // variables), renumbered in their original order.
-      std::vector<bool> used(wf.variables.size(), false);
-      collect_variables(clause, used);
-      std::vector<std::uint32_t> map(wf.variables.size(), 0);
-      for (std::size_t v = 0; v < wf.variables.size(); ++v) {
+      std::vector<bool> used(variables.size(), false);
+      collect_variables(clause.clause, used);
+      std::vector<std::uint32_t> map(variables.size(), 0);
+      for (std::size_t v = 0; v < variables.size(); ++v) {
         if (!used[v]) continue;
         map[v] = static_cast<std::uint32_t>(c.variables.size());
-        c.variables.push_back(wf.variables[v]);
+        c.variables.push_back(variables[v]);
       }
-      renumber_variables(clause, map);
-      c.formula = std::move(clause);
+      renumber_variables(clause.clause, map);
+      c.formula = std::move(clause.clause);
       out.formulas.push_back(std::move(c));
     }
   }

@@ -13,6 +13,7 @@
 #include <boost/fusion/include/at_c.hpp>
 #include <boost/optional.hpp>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -197,7 +198,6 @@ x3::rule<struct equality_, ast::Formula> const equality = "an equality";
 x3::rule<struct negation_, ast::Formula> const negation = "a negation";
 x3::rule<struct quantified_, ast::Formula> const quantified = "a quantified formula";
 x3::rule<struct paren_, ast::Formula> const paren = "a parenthesized formula";
-x3::rule<struct bare_, ast::Formula> const bare_name = "an atom";
 x3::rule<struct unary_, ast::Formula> const unary = "a formula";
 x3::rule<struct chain_step_, ChainStep> const chain_step = "a formula";
 x3::rule<struct chain_, ast::Formula> const chain = "a formula";
@@ -332,6 +332,22 @@ auto const set_atom = [](auto& ctx) {
 auto const atom_def = (((pos >> x3::matches['*'] >> ident >> '(') > term_list > rparen) >>
                        !(eq_sym >> !x3::lit('>')))[set_atom];
 
+/// A zero-argument atom: `Rain()`, or `Rain` where a formula is expected (not followed by '('
+/// or by an equality sign, so `x = y` stays an equality).
+auto const set_zero_atom = [](auto& ctx) {
+  auto& a = _attr(ctx);
+  ast::Formula f;
+  f.kind = ast::Formula::Kind::Atom;
+  f.loc = pctx(ctx).loc(at_c<0>(a));
+  f.star = at_c<1>(a);
+  f.predicate = std::move(at_c<2>(a));
+  _val(ctx) = std::move(f);
+};
+x3::rule<struct zero_atom_, ast::Formula> const zero_atom = "an atom";
+auto const zero_atom_def =
+    (pos >> x3::matches['*'] >> ident >> ((x3::lit('(') >> ')') | !x3::lit('(')) >>
+     !(eq_sym >> !x3::lit('>')))[set_zero_atom];
+
 auto const set_equality = [](auto& ctx) {
   auto& a = _attr(ctx);
   ast::Formula f;
@@ -384,17 +400,11 @@ auto const set_paren = [](auto& ctx) {
 };
 auto const paren_def = (('(' >> formula) > rparen)[set_paren];
 
-/// A name that is not followed by '(' where a formula is expected.
-auto const reject_bare = [](auto& ctx) {
-  auto& a = _attr(ctx);
-  throw SyntaxError(at_c<0>(a), "expected '(' after predicate name '" + at_c<1>(a) +
-                                    "' (zero-argument predicates are not supported yet)");
-};
-auto const bare_name_def = (pos >> ident >> !x3::lit('(') >> !eq_sym)[reject_bare];
-
-// Atoms before equalities, so that an atom's arguments are parsed once; an atom followed by an
-// equality sign is a function term on the left of an equality (`f(x) = y`) and backtracks.
-auto const unary_def = nest[negation | quantified | paren | atom | equality | bare_name];
+// Zero-argument atoms first (they fail, consuming nothing, at the "(" of an atom with arguments
+// and at an equality sign); atoms before equalities, so that an atom's arguments are parsed once;
+// an atom followed by an equality sign is a function term on the left of an equality (`f(x) = y`)
+// and backtracks.
+auto const unary_def = nest[negation | quantified | paren | zero_atom | atom | equality];
 
 auto const set_chain_step = [](auto& ctx) {
   auto& a = _attr(ctx);
@@ -467,10 +477,20 @@ auto const set_call = [](auto& ctx) {
   _val(ctx) = std::move(e);
 };
 auto const pass_expr = [](auto& ctx) { _val(ctx) = std::move(_attr(ctx)); };
+/// `inf` (Alchemy and pracmln write infinite weights for hard formulas); not `inf(`, which
+/// starts an atom of a predicate called inf.
+auto const set_inf = [](auto& ctx) {
+  ast::Expr e;
+  e.kind = ast::Expr::Kind::Number;
+  e.loc = pctx(ctx).loc(_attr(ctx));
+  e.value = std::numeric_limits<double>::infinity();
+  _val(ctx) = std::move(e);
+};
 // A number glued to identifier characters is a constant (`0_0_`, `8x`), not a weight.
 auto const factor_def =
     nest[(pos >> x3::lexeme[weight_number >> !id_char])[set_number_expr] |
-         (pos >> '-' >> factor)[set_neg] | ('+' >> factor)[pass_expr] |
+         (pos >> kw("inf") >> !x3::lit('('))[set_inf] | (pos >> '-' >> factor)[set_neg] |
+         ('+' >> factor)[pass_expr] |
          (pos >> x3::lexeme[function_sym >> !id_char] >> '(' >> (expr % ',') >> ')')[set_call] |
          ('(' >> expr >> ')')[pass_expr]];
 
@@ -602,8 +622,19 @@ auto const set_predicate_decl = [](auto& ctx) {
   d.args = std::move(at_c<3>(a));
   _val(ctx) = std::move(d);
 };
-auto const predicate_decl_def = (pos >> x3::matches['*'] >> ident >> '(' >> (arg_decl % ',') >>
-                                 ')' >> x3::eoi)[set_predicate_decl];
+auto const set_zero_decl = [](auto& ctx) {
+  auto& a = _attr(ctx);
+  ast::PredicateDecl d;
+  d.loc = pctx(ctx).loc(at_c<0>(a));
+  d.closed_world = at_c<1>(a);
+  d.name = std::move(at_c<2>(a));
+  _val(ctx) = std::move(d);
+};
+/// `p(t1, t2!)`, or a zero-argument predicate `Rain()` / `Rain`.
+auto const predicate_decl_def =
+    (pos >> x3::matches['*'] >> ident >> '(' >> (arg_decl % ',') >> ')' >>
+     x3::eoi)[set_predicate_decl] |
+    (pos >> x3::matches['*'] >> ident >> -(x3::lit('(') >> ')') >> x3::eoi)[set_zero_decl];
 
 // ---------------------------------------------------------------------------------------------
 // Evidence and queries
@@ -626,8 +657,28 @@ auto const set_evidence = [](auto& ctx) {
 };
 auto const end_line_def = x3::eoi;
 auto const close_atom_def = rparen >> -x3::lit('.');
-auto const evidence_def = ((pos >> -weight_number >> -x3::char_("!?") >> ident >> '(') >
-                           const_list > close_atom > end_line)[set_evidence];
+/// Zero-argument evidence `Rain`, `!Rain()`, `0.7 Rain`.
+auto const set_zero_evidence = [](auto& ctx) {
+  auto& a = _attr(ctx);
+  ast::EvidenceAtom e;
+  e.loc = pctx(ctx).loc(at_c<0>(a));
+  if (at_c<1>(a)) {
+    e.soft = true;
+    e.probability = *at_c<1>(a);
+  }
+  if (at_c<2>(a)) {
+    e.truth =
+        *at_c<2>(a) == '!' ? ast::EvidenceAtom::Truth::False : ast::EvidenceAtom::Truth::Unknown;
+  }
+  e.predicate = std::move(at_c<3>(a));
+  _val(ctx) = std::move(e);
+};
+auto const evidence_def = ((pos >> -weight_number >> -x3::char_("!?") >> ident >> '(' >> ')' >>
+                            -x3::lit('.') >> x3::eoi)[set_zero_evidence]) |
+                          ((pos >> -weight_number >> -x3::char_("!?") >> ident >> '(') >
+                           const_list > close_atom > end_line)[set_evidence] |
+                          (pos >> -weight_number >> -x3::char_("!?") >> ident >> -x3::lit('.') >>
+                           x3::eoi)[set_zero_evidence];
 
 auto const set_mapping = [](auto& ctx) {
   auto& a = _attr(ctx);
@@ -653,13 +704,22 @@ auto const set_query_item = [](auto& ctx) {
   }
   _val(ctx) = std::move(q);
 };
-auto const query_item_def = (pos >> ident >> -args)[set_query_item];
+auto const set_zero_query = [](auto& ctx) {
+  auto& a = _attr(ctx);
+  ast::QueryItem q;
+  q.loc = pctx(ctx).loc(at_c<0>(a));
+  q.predicate = std::move(at_c<1>(a));
+  q.has_args = true;
+  _val(ctx) = std::move(q);
+};
+auto const query_item_def =
+    (pos >> ident >> '(' >> ')')[set_zero_query] | (pos >> ident >> -args)[set_query_item];
 auto const end_query_def = x3::eoi;
 auto const query_list_def = (query_item >> *(',' > query_item)) > end_query;
 
 BOOST_SPIRIT_DEFINE(term_list, const_list, args, andor_op, ident, quoted, number_text, rparen,
                     rbrace, term_body, term, const_core, const_term, atom, equality, negation,
-                    variable, quantified, paren, bare_name, unary, chain_step, chain, imp, formula,
+                    variable, quantified, paren, zero_atom, unary, chain_step, chain, imp, formula,
                     factor, product_step, product, expr_step, expr, weight_part, end_formula,
                     formula_decl, domain_body, domain, function_decl, arg_decl, predicate_decl,
                     evidence, end_line, close_atom, mapping, query_item, end_query, query_list)

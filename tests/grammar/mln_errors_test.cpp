@@ -88,8 +88,12 @@ INSTANTIATE_TEST_SUITE_P(
                     "test.mln:3:1: error: weight variables ('conf:' weights of RockIt/Tuffy) are "
                     "not supported yet\n"},
         Unsupported{"|x| q(x,y) <= 1",
-                    "test.mln:3:1: error: '|' (RockIt cardinality constraints '|x| ... <= n') is "
-                    "not supported yet; write a disjunction with 'v'\n"},
+                    "test.mln:3:1: error: cardinality constraints ('|x| F <= n', RockIt) are not "
+                    "supported yet; for n = 1 write the hard formula 'F ^ F2 => x = x2.', where "
+                    "F2 is F with x renamed to a new variable x2\n"},
+        Unsupported{"q(x,y) | p(x)",
+                    "test.mln:3:8: error: '|' is not a connective; write 'v' for a "
+                    "disjunction\n"},
         Unsupported{"q(x, t) => q(x, t++).",
                     "test.mln:3:18: error: successor terms ('t++', 't--', LoMRF) are not "
                     "supported yet\n"},

@@ -49,7 +49,7 @@ const std::vector<CorpusCase> kCorpusCases = {
     {"alchemy/exdata/testmln5.mln", {}, Expect::Clean},
     {"alchemy/exdata/testmln6.mln", {}, Expect::Clean},
     {"alchemy/exdata/testmln7.mln", {}, Expect::Clean},
-    {"alchemy/exdata/testmln8.mln", {}, Expect::Unsupported, "cardinality"},
+    {"alchemy/exdata/testmln8.mln", {}, Expect::Invalid, "not a connective"},
     {"alchemy/exdata/univ.mln", {}, Expect::Invalid, "undeclared predicate 'publication'"},
     {"alchemy/exdata/webkb.mln", {}, Expect::Clean},
     {"alchemy/smoking_cwinsor/smoking.mln",
