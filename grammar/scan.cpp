@@ -294,7 +294,8 @@ std::optional<ScanError> check_mln_statement(std::string_view s, StatementRange 
                            "yet; for n = 1 write the hard formula 'F ^ F2 => x = x2.', where "
                            "F2 is F with x renamed to a new variable x2"};
         }
-        return ScanError{i, "'|' is not a connective; write 'v' for a disjunction"};
+        return ScanError{i,
+                         "'|' between literals is not supported yet; write 'v' for a disjunction"};
       }
       case '+':
       case '-':

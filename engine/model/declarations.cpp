@@ -84,7 +84,9 @@ std::optional<PredId> closest_predicate(const Model& model, const std::string& n
   for (std::size_t i = 0; i < model.predicates.size(); ++i) {
     if (lower(model.predicates[i].name) == key) return make_id<PredId>(i);
   }
-  // Edit distance (case-insensitive) at most 1 for short names, 2 from 6 letters on.
+  // Edit distance (case-insensitive) at most 1 for short names, 2 from 6 letters on; none for
+  // names of one or two letters (every other short name would be "near").
+  if (key.size() < 3) return std::nullopt;
   const std::size_t limit = key.size() >= 6 ? 2 : 1;
   std::optional<PredId> best;
   std::size_t best_d = limit + 1;

@@ -263,6 +263,9 @@ class Converter {
             fmt::format("'{}' is a predicate, not a function, so it cannot be a term", t.name));
         d.notes.push_back({ctx_.model.predicate(*p).decl, "declared here"});
         failed_ = true;
+      } else if (t.name == "succ" || t.name == "plus" || t.name == "minus" || t.name == "times" ||
+                 t.name == "dividedBy" || t.name == "mod" || t.name == "concat") {
+        fail(t.loc, fmt::format("Alchemy internal function '{}' is not supported yet", t.name));
       } else {
         fail(t.loc, fmt::format("undeclared function '{}' (declare it as 'type {}(types)')", t.name,
                                 t.name));

@@ -71,9 +71,9 @@ TEST(DbParser, ErrorsAreLocatedAndRecovered) {
             "e.db:2:4: error: expected ')' to close '(' opened at 2:2\n"
             "e.db:3:6: error: unexpected 'x' after the atom\n"
             "e.db:4:1: error: unknown character '%'\n"
-            "e.db:5:1: error: soft evidence probability must be between 0 and 1\n"
-            "e.db:6:3: error: expected a constant after '(', found ')'\n");
-  EXPECT_EQ(r.file.databases[0].atoms.size(), 1u);
+            "e.db:5:1: error: soft evidence probability must be between 0 and 1\n");
+  // p() is the atom of a zero-argument predicate.
+  EXPECT_EQ(r.file.databases[0].atoms.size(), 2u);
 }
 
 TEST(DbParser, UnterminatedCommentInDb) {

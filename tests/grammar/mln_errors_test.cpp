@@ -51,9 +51,8 @@ TEST(MlnErrors, TrailingGarbageAndBadStarts) {
             "test.mln:2:5: error: expected a formula after the weight '1.5', found '=>'\n");
   EXPECT_EQ(errors_of("p(t)\n) p(x)\n"),
             "test.mln:2:1: error: expected a declaration or a formula, found ')'\n");
-  EXPECT_EQ(errors_of("Rain\n"),
-            "test.mln:1:1: error: expected '(' after predicate name 'Rain' (zero-argument "
-            "predicates are not supported yet)\n");
+  // A bare name is the declaration of a zero-argument predicate.
+  EXPECT_EQ(errors_of("Rain\n"), "");
   EXPECT_EQ(errors_of("t = {A, B\n"),
             "test.mln:1:10: error: expected '}' to close '{' opened at 1:5\n");
 }
@@ -92,8 +91,8 @@ INSTANTIATE_TEST_SUITE_P(
                     "supported yet; for n = 1 write the hard formula 'F ^ F2 => x = x2.', where "
                     "F2 is F with x renamed to a new variable x2\n"},
         Unsupported{"q(x,y) | p(x)",
-                    "test.mln:3:8: error: '|' is not a connective; write 'v' for a "
-                    "disjunction\n"},
+                    "test.mln:3:8: error: '|' between literals is not supported yet; write 'v' "
+                    "for a disjunction\n"},
         Unsupported{"q(x, t) => q(x, t++).",
                     "test.mln:3:18: error: successor terms ('t++', 't--', LoMRF) are not "
                     "supported yet\n"},

@@ -209,7 +209,7 @@ TEST(Builder, MutexMarkersAndClosedWorldDeclaration) {
   EXPECT_FALSE(p[1].closed_world_decl);
 }
 
-TEST(Builder, FunctionsAreNotSupportedYet) {
+TEST(Builder, FunctionTermIsAVariableWithTheFunctionAsAntecedent) {
   MlnBuilder m = smokers();
   m.function("person", "motherOf", {"person"}, at(4, 1));
   grammar::ast::Term f;
@@ -219,12 +219,13 @@ TEST(Builder, FunctionsAreNotSupportedYet) {
   f.loc = at(7, 10);
   m.soft(1, atom("Smokes", {f}, at(7, 3)), at(7, 1));
   auto r = build(m);
-  EXPECT_FALSE(r.built);
-  EXPECT_EQ(r.diags, (std::vector<std::string>{
-                         "4:1: error: function declaration 'person motherOf(...)': functions are "
-                         "not supported yet",
-                         "7:10: error: function term 'motherOf(...)': functions are not "
-                         "supported yet"}));
+  ASSERT_TRUE(r.built);
+  EXPECT_TRUE(r.diags.empty());
+  const Model& model = r.built->model;
+  ASSERT_FALSE(model.formulas.empty());
+  EXPECT_EQ(print_formula(model, model.formulas.back()),
+            "(motherOf(fv1_motherOf,x) => Smokes(fv1_motherOf))");
+  EXPECT_TRUE(model.predicate(*model.find_predicate("motherOf")).function);
 }
 
 TEST(Builder, ExistUniqueVariablesAreNotSupportedYet) {

@@ -165,8 +165,9 @@ TEST(BuilderText, WeightSplitOfAlchemySmokingIsTwoClausesOfHalfTheWeight) {
   ASSERT_EQ(split.formulas.size(), 2u);
   EXPECT_DOUBLE_EQ(split.formulas[0].weight, 0.4);
   EXPECT_DOUBLE_EQ(split.formulas[1].weight, 0.4);
-  EXPECT_EQ(print_formula(split, split.formulas[0]), "(!Smokes(x) v Cancer(x))");
-  EXPECT_EQ(print_formula(split, split.formulas[1]), "(Smokes(x) v !Cancer(x))");
+  // In Alchemy's order: a <=> b is (a v !b) ^ (!a v b).
+  EXPECT_EQ(print_formula(split, split.formulas[0]), "(Smokes(x) v !Cancer(x))");
+  EXPECT_EQ(print_formula(split, split.formulas[1]), "(!Smokes(x) v Cancer(x))");
 }
 
 }  // namespace
