@@ -4,11 +4,14 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <random>
+#include <string_view>
+#include <utility>
 
 #include "cli/commands.hpp"
 #include "scene/datasets/synth.hpp"
@@ -43,6 +46,55 @@ std::string parse_pose_noise(const std::string& text, scene::SynthOptions& o) {
     return bad;
   }
   return {};
+}
+
+/// SynthOptions::validate names fields; the message names the command's options instead, e.g.
+/// "max_base: expected min_base (20)..40, got 15" -> "--max-boxes: expected --min-boxes (20)..40,
+/// got 15". Fields without an option keep their name, after "invalid option".
+std::string with_flag_names(std::string message) {
+  static const std::pair<const char*, const char*> kFlags[] = {
+      {"min_base", "--min-boxes"},
+      {"max_base", "--max-boxes"},
+      {"min_objects", "--min-objects"},
+      {"max_objects", "--max-objects"},
+      {"stack_probability", "--stack-probability"},
+      {"stack3_probability", "--stack3-probability"},
+      {"lean_probability", "--lean-probability"},
+      {"hidden_probability", "--hidden-probability"},
+      {"false_probability", "--false-probability"},
+      {"tower_probability", "--tower-probability"},
+      {"touch_probability", "--touch-probability"},
+      {"aframe_probability", "--aframe-probability"},
+      {"prop_probability", "--prop-probability"},
+      {"outlier_fraction", "--outliers"},
+      {"pose_noise_deg", "--pose-noise (degrees)"},
+      {"pose_noise_mm", "--pose-noise (mm)"},
+      {"keypoint_noise_px", "--keypoint-noise"},
+      {"keypoints_per_face", "--keypoints-per-face"},
+      {"keypoints_per_object", "--keypoints-per-object"},
+      {"image_width, image_height", "--image-width, --image-height"},
+      {"focal_px", "--focal-px"}};
+  bool renamed = false;
+  for (const auto& [field, flag] : kFlags) {
+    const std::string name(field);
+    for (auto at = message.find(name); at != std::string::npos; at = message.find(name, at)) {
+      const bool word_start =
+          at == 0 || !(std::isalnum(static_cast<unsigned char>(message[at - 1])) ||
+                       message[at - 1] == '_' || message[at - 1] == '-');
+      const std::size_t end = at + name.size();
+      const bool word_end =
+          end == message.size() ||
+          !(std::isalnum(static_cast<unsigned char>(message[end])) || message[end] == '_');
+      if (!word_start || !word_end) {
+        at = end;
+        continue;
+      }
+      message.replace(at, name.size(), flag);
+      at += std::string_view(flag).size();
+      renamed = true;
+    }
+  }
+  return renamed && message.starts_with("--") ? message : "invalid option: " + message;
 }
 
 /// The output folder must not exist, or be an empty folder.
@@ -99,7 +151,7 @@ int run_synth(SynthFlags& f) {
   if (!f.pose_noise.empty())
     if (auto e = parse_pose_noise(f.pose_noise, f.options); !e.empty()) return error(e);
   if (f.count < 1 || f.count > 100000) return error("--count: expected 1..100000");
-  if (auto e = f.options.validate(); !e.empty()) return error("invalid option: " + e);
+  if (auto e = f.options.validate(); !e.empty()) return error(with_flag_names(e));
   if (auto e = check_output_dir(f.output_dir); !e.empty()) return error(e);
   std::vector<std::string> names, contents;
   std::size_t objects = 0, hidden = 0, false_estimates = 0, boards = 0, support = 0;
@@ -166,6 +218,30 @@ void add_scene_synth_command(CLI::App& scene_app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--keypoints-per-face", o.keypoints_per_face,
                   "Points sampled per camera-facing face before occlusion")
+      ->capture_default_str();
+  cmd->add_option("--keypoints-per-object", o.keypoints_per_object,
+                  "Keep at most this many keypoints an object, a random subset (0: all)")
+      ->capture_default_str();
+  cmd->add_option("--tower-probability", o.tower_probability,
+                  "A box carries a tower of 4-6 boxes in all (per box)")
+      ->capture_default_str();
+  cmd->add_option("--touch-probability", o.touch_probability,
+                  "A box stands beside an earlier column's base, touching it (per column)")
+      ->capture_default_str();
+  cmd->add_option("--aframe-probability", o.aframe_probability,
+                  "Two boards lean on each other (per scene)")
+      ->capture_default_str();
+  cmd->add_option("--prop-probability", o.prop_probability,
+                  "A board leans against a box's side face (per scene)")
+      ->capture_default_str();
+  cmd->add_flag("--hidden-under-stack", o.hidden_under_stack,
+                "The removed supporter may carry a stack (hidden without hovering)");
+  cmd->add_option("--min-objects", o.min_objects, "Fewest observed objects a scene (0: any)")
+      ->capture_default_str();
+  cmd->add_option("--max-objects", o.max_objects, "Most observed objects a scene (0: any)")
+      ->capture_default_str();
+  cmd->add_option("--stack3-probability", o.stack3_probability,
+                  "A stacked box carries a third (per stack)")
       ->capture_default_str();
   cmd->add_option("--image-width", o.image_width, "Camera image width, pixels")
       ->capture_default_str();

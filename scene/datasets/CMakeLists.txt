@@ -3,6 +3,7 @@
 add_library(ksmc_scene_datasets
   synth.cpp
   synth_layout.cpp
+  synth_layout_boards.cpp
   synth_keypoints.cpp
   synth_provenance.cpp
   eval.cpp

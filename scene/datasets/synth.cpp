@@ -19,7 +19,32 @@ using detail::Layout;
 using detail::LayoutBody;
 
 // Stream numbers of synth_scene (SynthRng::stream).
-enum Stream : std::uint64_t { kLayout = 1, kKeypoints, kPixelNoise, kPoseNoise, kOutliers, kOrder };
+enum Stream : std::uint64_t {
+  kLayout = 1,
+  kKeypoints,
+  kPixelNoise,
+  kPoseNoise,
+  kOutliers,
+  kOrder,
+  kSubset
+};
+
+/// Keeps `n` of the keypoints, chosen by a partial random permutation, in their original order.
+void keep_random_subset(Keypoints& k, std::size_t n, SynthRng& rng) {
+  const std::size_t m = k.model.size();
+  if (m <= n) return;
+  std::vector<std::size_t> idx(m);
+  for (std::size_t i = 0; i < m; ++i) idx[i] = i;
+  for (std::size_t i = 0; i < n; ++i) std::swap(idx[i], idx[i + rng.next() % (m - i)]);
+  idx.resize(n);
+  std::sort(idx.begin(), idx.end());
+  Keypoints out;
+  for (const std::size_t i : idx) {
+    out.model.push_back(k.model[i]);
+    out.image.push_back(k.image[i]);
+  }
+  k = std::move(out);
+}
 
 std::string prob_error(const char* name, double p) {
   if (!(p >= 0.0 && p <= 1.0))
@@ -52,7 +77,7 @@ using PairSet = std::set<std::pair<std::size_t, std::size_t>>;  // body indices,
 /// Compares the evidence of the true observed poses with the labels of the layout; returns the
 /// first mismatch, or empty. `scene_body[i]` is the evidence body of layout body i (0 = none).
 std::string check_labels(const Layout& L, const std::vector<std::size_t>& scene_body,
-                         const SceneEvidence& ev, PairSet& support) {
+                         const SceneEvidence& ev, bool hidden_under_stack, PairSet& support) {
   auto body_of = [&](int layout_index) {
     return layout_index < 0 ? std::size_t{0} : scene_body[layout_index];
   };
@@ -82,12 +107,24 @@ std::string check_labels(const Layout& L, const std::vector<std::size_t>& scene_
         break;
       case SynthRole::Hover:
         stable[me] = 1;
-        hover[me] = 1;
+        hover[me] = 1;  // cleared below when an observed box rests on it
         break;
       case SynthRole::False:
         intersect.insert(pair(on, me));
         break;
     }
+  }
+  for (std::size_t i = 0; i < L.bodies.size(); ++i) {
+    const LayoutBody& b = L.bodies[i];
+    const std::size_t me = scene_body[i];
+    if (me == 0) continue;
+    if (b.touches >= 0 && scene_body[b.touches] != 0) {
+      const std::size_t other = scene_body[b.touches];
+      contact.insert({std::min(me, other), std::max(me, other)});
+    }
+    // A hover box that carries a box is hidden without hovering (hidden_under_stack).
+    if (hidden_under_stack && b.rests_on >= 0 && L.bodies[b.rests_on].role == SynthRole::Hover)
+      hover[body_of(b.rests_on)] = 0;
   }
   const std::size_t n = ev.num_bodies;
   for (std::size_t a = 1; a < n; ++a) {
@@ -143,15 +180,28 @@ const char* synth_role_name(SynthRole r) {
 }
 
 std::string SynthOptions::validate() const {
-  if (min_base < 1) return fmt::format("min_base: expected at least 1, got {}", min_base);
-  if (max_base < min_base || max_base > 8)
-    return fmt::format("max_base: expected min_base..8, got {}", max_base);
+  if (min_base < 1 || min_base > 40)
+    return fmt::format("min_base: expected 1..40, got {}", min_base);
+  if (max_base < min_base || max_base > 40)
+    return fmt::format("max_base: expected min_base ({})..40, got {}", min_base, max_base);
+  if (min_objects < 0 || min_objects > 200)
+    return fmt::format("min_objects: expected 0..200, got {}", min_objects);
+  if (max_objects < 0 || max_objects > 200 || (max_objects > 0 && max_objects < min_objects))
+    return fmt::format("max_objects: expected 0 (any) or min_objects ({})..200, got {}",
+                       min_objects, max_objects);
+  if (keypoints_per_object < 0 || keypoints_per_object > 100000)
+    return fmt::format("keypoints_per_object: expected 0 (all)..100000, got {}",
+                       keypoints_per_object);
   for (auto [name, p] : {std::pair{"stack_probability", stack_probability},
                          {"stack3_probability", stack3_probability},
                          {"lean_probability", lean_probability},
                          {"hidden_probability", hidden_probability},
                          {"false_probability", false_probability},
                          {"false_on_table_probability", false_on_table_probability},
+                         {"tower_probability", tower_probability},
+                         {"touch_probability", touch_probability},
+                         {"aframe_probability", aframe_probability},
+                         {"prop_probability", prop_probability},
                          {"outlier_fraction", outlier_fraction}})
     if (auto e = prob_error(name, p); !e.empty()) return e;
   auto nonneg = [](const char* name, double v, double max) -> std::string {
@@ -184,6 +234,7 @@ SynthScene synth_scene(const SynthOptions& o, std::uint64_t seed, std::size_t in
   SynthRng layout_rng = SynthRng::stream(seed, index, kLayout);
   SynthRng key_rng = SynthRng::stream(seed, index, kKeypoints);
   SynthRng order_rng = SynthRng::stream(seed, index, kOrder);
+  SynthRng subset_rng = SynthRng::stream(seed, index, kSubset);
   SynthScene out;
   for (int attempt = 1; attempt <= o.max_attempts; ++attempt) {
     const Layout L = detail::random_layout(o, layout_rng);
@@ -205,9 +256,12 @@ SynthScene synth_scene(const SynthOptions& o, std::uint64_t seed, std::size_t in
       poses.push_back(b.pose);
       scene_body[order[k]] = k + 1;
     }
+    if ((o.min_objects > 0 && static_cast<int>(order.size()) < o.min_objects) ||
+        (o.max_objects > 0 && static_cast<int>(order.size()) > o.max_objects))
+      continue;
     PairSet support;
     const SceneEvidence ev = compute_evidence(s, poses, o.evidence);
-    if (!check_labels(L, scene_body, ev, support).empty()) continue;
+    if (!check_labels(L, scene_body, ev, o.hidden_under_stack, support).empty()) continue;
     // Keypoints: occluders are every real box (removed supporters included: they are in the
     // world, only not detected) and the table; false estimates occlude nothing.
     std::vector<Box> world{Box::from_pose(s.table_box_pose(), s.table.half_extents)};
@@ -225,6 +279,9 @@ SynthScene synth_scene(const SynthOptions& o, std::uint64_t seed, std::size_t in
       const LayoutBody& b = L.bodies[order[k]];
       s.objects[k].keypoints = visible_keypoints(s, L.eye, Box::from_pose(b.pose, b.half),
                                                  occluders, o.keypoints_per_face, key_rng);
+      if (o.keypoints_per_object > 0)
+        keep_random_subset(s.objects[k].keypoints, static_cast<std::size_t>(o.keypoints_per_object),
+                           subset_rng);
       visible = static_cast<int>(s.objects[k].keypoints.model.size()) >= o.min_keypoints;
     }
     if (!visible) continue;

@@ -32,8 +32,10 @@ class SynthError : public std::runtime_error {
 
 struct SynthOptions {
   // --- composition (probabilities per scene unless said otherwise)
-  int min_base = 2;                 ///< boxes standing on the table, at least (default 2)
-  int max_base = 5;                 ///< at most (default 5)
+  int min_base = 2;  ///< boxes standing on the table, at least (default 2)
+  /// At most (default 5, up to 40). Above 8 the table area grows with sqrt(max_base / 8) and the
+  /// camera moves back by the same factor, so that the columns fit and stay in view.
+  int max_base = 5;
   double stack_probability = 0.4;   ///< a base box carries a second box (default 0.4, per box)
   double stack3_probability = 0.3;  ///< a stacked box carries a third (default 0.3, per stack)
   double lean_probability = 0.35;   ///< a board leans on a free base box and the table (0.35)
@@ -43,6 +45,28 @@ struct SynthOptions {
   double false_probability = 0.3;  ///< a false estimate is injected (default 0.3)
   /// The false estimate sinks into the table instead of piercing an object (default 0.25).
   double false_on_table_probability = 0.25;
+
+  // --- harder scenes (issue #14). The defaults add nothing and draw no random numbers, so the
+  // default scenes are the same as before these options.
+  /// A base box carries a tower: 4 to 6 boxes in all, each smaller than the one below (per box,
+  /// default 0; decided before stack_probability).
+  double tower_probability = 0.0;
+  /// A new column's base box stands beside the base of an earlier column, face to face and 0-1 mm
+  /// apart, of a similar height (contact without support; per column, default 0).
+  double touch_probability = 0.0;
+  /// Two boards lean on each other, their lower edges on the table (an A-frame; per scene, 0).
+  double aframe_probability = 0.0;
+  /// A board leans against the side face of a lone box, its upper edge 0-1 mm from the face and
+  /// below the box's top (per scene, default 0; lean_probability props a board on a top edge).
+  double prop_probability = 0.0;
+  /// The supporter removed for a hidden object may carry a stack of two or more: the box over
+  /// the gap then touches the box it carries, so it is hidden without hovering (default false:
+  /// only a supporter of a top box is removed; rule r13 cannot find the other case).
+  bool hidden_under_stack = false;
+  /// Observed objects per scene, inclusive (0: any); layouts outside are redrawn. Sets of 15 or
+  /// 30 objects use it with the composition options.
+  int min_objects = 0;
+  int max_objects = 0;
 
   // --- measurement
   /// Pose noise on the observed poses: std. dev. per axis of the rotation vector, degrees
@@ -57,6 +81,9 @@ struct SynthOptions {
   double outlier_min_px = 10.0;  ///< smallest outlier offset (default 10 px)
   double outlier_max_px = 40.0;  ///< largest outlier offset (default 40 px)
   int keypoints_per_face = 34;   ///< points sampled per camera-facing face before occlusion (34)
+  /// At most this many keypoints an object, a random subset of the visible ones (0: all; the
+  /// paper's camera trial uses 14).
+  int keypoints_per_object = 0;
   /// The pinhole camera (no distortion, principal point at the image centre): image size in
   /// pixels and focal length in pixels. Defaults 1280 x 960, f = 1050 px: the camera of the
   /// example scenes (scripts/make_example_scenes.py); 640 x 480, f = 525 px has the same field of

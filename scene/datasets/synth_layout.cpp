@@ -1,7 +1,9 @@
-// Random table-top layouts (scene/datasets/synth.hpp): columns of one to three boxes on the table,
-// kept apart by a clearance so that only the intended bodies touch; a board leaning on a free box
-// and the table; a supporter removed (hidden); a tilted false estimate penetrating an object or the
-// table. Sizes in metres, angles in radians.
+// Random table-top layouts (scene/datasets/synth.hpp): columns of one to three boxes, or towers of
+// four to six, on the table, kept apart by a clearance so that only the intended bodies touch (or
+// a base standing beside another one); boards (scene/datasets/synth_layout_boards.cpp); a
+// supporter removed (hidden); a tilted false estimate penetrating an object or the table. Sizes in
+// metres, angles in radians.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -11,29 +13,6 @@ namespace ksmc::scene::detail {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kClearance = 0.015;  // between footprints of bodies that must not touch
-
-struct Column {
-  Eigen::Vector2d xy = Eigen::Vector2d::Zero();
-  double radius = 0;       // footprint circle of the whole column
-  std::vector<int> boxes;  // bottom to top, indices into Layout::bodies
-};
-
-Pose yaw_pose(const Eigen::Vector3d& t, double yaw) {
-  Pose p = Pose::Identity();
-  p.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  p.translation() = t;
-  return p;
-}
-
-bool clear_of(const std::vector<Column>& columns, const Eigen::Vector2d& xy, double radius,
-              int skip = -1) {
-  for (std::size_t j = 0; j < columns.size(); ++j) {
-    if (static_cast<int>(j) == skip) continue;
-    if ((columns[j].xy - xy).norm() < radius + columns[j].radius + kClearance) return false;
-  }
-  return true;
-}
 
 /// A box resting on `below` (centre within half of its top face, any yaw).
 LayoutBody stacked_on(const LayoutBody& below, int below_index, SynthRng& rng) {
@@ -49,18 +28,93 @@ LayoutBody stacked_on(const LayoutBody& below, int below_index, SynthRng& rng) {
   return b;
 }
 
+/// A box of a tower on `below`: no wider than 0.95 of the narrower side of `below`, 2.4-6 cm
+/// high, its centre within a quarter of the top face of `below`, any yaw.
+LayoutBody tower_box_on(const LayoutBody& below, int below_index, SynthRng& rng) {
+  LayoutBody b;
+  const double narrow = below.half.head<2>().minCoeff();
+  b.half = {std::max(0.012, narrow * rng.uniform(0.6, 0.95)),
+            std::max(0.012, narrow * rng.uniform(0.6, 0.95)), rng.uniform(0.012, 0.03)};
+  const Eigen::Vector3d offset(rng.uniform(-0.25, 0.25) * below.half.x(),
+                               rng.uniform(-0.25, 0.25) * below.half.y(), below.half.z());
+  Eigen::Vector3d centre = below.pose * offset;
+  centre.z() += b.half.z();
+  b.pose = yaw_pose(centre, rng.uniform(0.0, kPi));
+  b.role = SynthRole::Stacked;
+  b.rests_on = below_index;
+  return b;
+}
+
+/// A base box beside the base `other` (same yaw, face to face, 0.2-1 mm apart, the faces
+/// overlapping by at least 40 % of the narrower one) whose height is 0.65-1.5 times that of
+/// `other`, so that neither is higher than the other (HigherRule::CentreAboveTop). Returns false
+/// when the height leaves the box range.
+bool beside(const LayoutBody& other, SynthRng& rng, LayoutBody& base) {
+  const int k = rng.integer(0, 1);
+  const double sign = rng.chance(0.5) ? 1.0 : -1.0;
+  base.half = {rng.uniform(0.02, 0.06), rng.uniform(0.02, 0.06),
+               other.half.z() * rng.uniform(0.65, 1.5)};
+  if (base.half.z() < 0.01 || base.half.z() > 0.08) return false;
+  const Eigen::Matrix3d R = other.pose.linear();
+  const Eigen::Vector3d n = sign * R.col(k), t = R.col(1 - k);
+  const double gap = rng.uniform(0.0002, 0.001);
+  const double shift = rng.uniform(-0.6, 0.6) * std::min(other.half(1 - k), base.half(1 - k));
+  Eigen::Vector3d centre =
+      other.pose.translation() + n * (other.half(k) + base.half(k) + gap) + t * shift;
+  centre.z() = base.half.z();
+  base.pose = Pose::Identity();
+  base.pose.linear() = R;
+  base.pose.translation() = centre;
+  return true;
+}
+
+/// Indices of the columns whose base is a box standing on the table.
+std::vector<int> box_columns(const Layout& L, const std::vector<Column>& columns) {
+  std::vector<int> out;
+  for (std::size_t j = 0; j < columns.size(); ++j)
+    if (L.bodies[columns[j].boxes[0]].role == SynthRole::Base) out.push_back(static_cast<int>(j));
+  return out;
+}
+
 void add_columns(const SynthOptions& o, SynthRng& rng, Layout& L, std::vector<Column>& columns) {
+  const TableArea area = table_area(o);
   const int n_base = rng.integer(o.min_base, o.max_base);
   for (int b = 0; b < n_base; ++b) {
+    // Beside which column this one stands (decided once per column; no draw by default).
+    int touch = -1;
+    if (o.touch_probability > 0 && !columns.empty() && rng.chance(o.touch_probability)) {
+      const std::vector<int> boxes = box_columns(L, columns);
+      if (!boxes.empty()) touch = boxes[rng.integer(0, static_cast<int>(boxes.size()) - 1)];
+    }
     for (int attempt = 0; attempt < 50; ++attempt) {
       std::vector<LayoutBody> col;
       LayoutBody base;
-      base.half = {rng.uniform(0.02, 0.06), rng.uniform(0.02, 0.06), rng.uniform(0.02, 0.08)};
-      const Eigen::Vector2d xy(rng.uniform(-0.25, 0.25), rng.uniform(-0.10, 0.20));
-      base.pose = yaw_pose({xy.x(), xy.y(), base.half.z()}, rng.uniform(0.0, kPi));
+      Eigen::Vector2d xy;
+      if (touch >= 0) {
+        const LayoutBody& other = L.bodies[columns[touch].boxes[0]];
+        if (!beside(other, rng, base)) continue;
+        base.touches = columns[touch].boxes[0];
+        xy = base.pose.translation().head<2>();
+      } else {
+        base.half = {rng.uniform(0.02, 0.06), rng.uniform(0.02, 0.06), rng.uniform(0.02, 0.08)};
+        // Constructor arguments, as before the harder scenes: GCC draws y before x, and the
+        // default scenes stay the same.
+        xy = Eigen::Vector2d(rng.uniform(-area.x_half, area.x_half),
+                             rng.uniform(area.y_min, area.y_max));
+        base.pose = yaw_pose({xy.x(), xy.y(), base.half.z()}, rng.uniform(0.0, kPi));
+      }
       col.push_back(base);
-      if (rng.chance(o.stack_probability)) {
-        const int first = static_cast<int>(L.bodies.size());
+      const int first = static_cast<int>(L.bodies.size());
+      if (o.tower_probability > 0 && rng.chance(o.tower_probability)) {
+        // A tower of 4-6 on a base of at most 4 cm height (a taller one leaves the image).
+        if (touch < 0) {
+          col[0].half.z() *= 0.5;
+          col[0].pose.translation().z() = col[0].half.z();
+        }
+        const int n = rng.integer(4, 6);
+        for (int level = 1; level < n; ++level)
+          col.push_back(tower_box_on(col[level - 1], first + level - 1, rng));
+      } else if (rng.chance(o.stack_probability)) {
         col.push_back(stacked_on(col[0], first, rng));
         if (rng.chance(o.stack3_probability)) col.push_back(stacked_on(col[1], first + 1, rng));
       }
@@ -68,7 +122,7 @@ void add_columns(const SynthOptions& o, SynthRng& rng, Layout& L, std::vector<Co
       for (const auto& c : col)
         radius = std::max(radius,
                           (c.pose.translation().head<2>() - xy).norm() + c.half.head<2>().norm());
-      if (!clear_of(columns, xy, radius)) continue;
+      if (!clear_of(columns, xy, radius, touch)) continue;
       Column column{xy, radius, {}};
       for (auto& c : col) {
         column.boxes.push_back(static_cast<int>(L.bodies.size()));
@@ -77,53 +131,6 @@ void add_columns(const SynthOptions& o, SynthRng& rng, Layout& L, std::vector<Co
       columns.push_back(column);
       break;
     }
-  }
-}
-
-/// A board leaning on the top edge of a side face of a lone box, its lower edge on the table.
-/// In the vertical plane through the face normal n (u: outwards from the face, z up), a board of
-/// half length Lh and half thickness C tilted by phi has its lowest edge on the table when its
-/// centre is at z = Lh sin(phi) + C cos(phi), and its underside passes through the box's top edge
-/// (u = 0, z = H) when u = ((H - z) cos(phi) + C) / sin(phi).
-void add_board(SynthRng& rng, Layout& L, std::vector<Column>& columns) {
-  std::vector<int> lone;
-  for (std::size_t j = 0; j < columns.size(); ++j)
-    if (columns[j].boxes.size() == 1) lone.push_back(static_cast<int>(j));
-  if (lone.empty()) return;
-  const int cj = lone[rng.integer(0, static_cast<int>(lone.size()) - 1)];
-  const int support = columns[cj].boxes[0];
-  for (int attempt = 0; attempt < 30; ++attempt) {
-    const LayoutBody& base = L.bodies[support];
-    const int axis = rng.integer(0, 1);
-    const double sign = rng.chance(0.5) ? 1.0 : -1.0;
-    const Eigen::Vector3d n = sign * base.pose.linear().col(axis);
-    const Eigen::Vector3d t = base.pose.linear().col(1 - axis);
-    const double face = base.half(axis), side = base.half(1 - axis), H = 2 * base.half.z();
-    const double phi = rng.uniform(35.0, 65.0) * kPi / 180.0;
-    const double Lh = rng.uniform(0.06, 0.14), C = rng.uniform(0.006, 0.015);
-    const double W = rng.uniform(0.015, std::min(0.05, side));
-    const double shift = rng.uniform(-0.5, 0.5) * side;
-    const double cz = Lh * std::sin(phi) + C * std::cos(phi);
-    const double cu = ((H - cz) * std::cos(phi) + C) / std::sin(phi);
-    const double s_edge = cu * std::cos(phi) + (H - cz) * std::sin(phi);  // along the board
-    if (s_edge < 0.1 * Lh || s_edge > 0.85 * Lh) continue;  // centre of mass between contacts
-    LayoutBody board;
-    board.half = {Lh, W, C};
-    board.role = SynthRole::Board;
-    board.cls = "board";
-    board.rests_on = support;
-    const Eigen::Vector3d x = -std::cos(phi) * n + std::sin(phi) * Eigen::Vector3d::UnitZ();
-    const Eigen::Vector3d z = std::sin(phi) * n + std::cos(phi) * Eigen::Vector3d::UnitZ();
-    board.pose = Pose::Identity();
-    board.pose.linear() << x, z.cross(x), z;
-    Eigen::Vector3d centre = base.pose.translation() + n * (face + cu) + t * shift;
-    centre.z() = cz;
-    board.pose.translation() = centre;
-    const double reach = std::hypot(Lh * std::cos(phi) + C * std::sin(phi), W);
-    if (!clear_of(columns, centre.head<2>(), reach, cj)) continue;
-    columns.push_back({centre.head<2>(), reach, {static_cast<int>(L.bodies.size())}});
-    L.bodies.push_back(board);
-    return;
   }
 }
 
@@ -151,6 +158,7 @@ void add_false(const SynthOptions& o, SynthRng& rng, Layout& L, const std::vecto
       tops.push_back(top);
   }
   const bool on_table = tops.empty() || rng.chance(o.false_on_table_probability);
+  const TableArea area = table_area(o);
   for (int attempt = 0; attempt < 30; ++attempt) {
     LayoutBody f;
     f.role = SynthRole::False;
@@ -166,7 +174,8 @@ void add_false(const SynthOptions& o, SynthRng& rng, Layout& L, const std::vecto
     Eigen::Vector3d top_point;
     if (on_table) {
       f.rests_on = -1;
-      top_point = {rng.uniform(-0.25, 0.25), rng.uniform(-0.10, 0.20), 0.0};
+      top_point = {rng.uniform(-area.x_half, area.x_half), rng.uniform(area.y_min, area.y_max),
+                   0.0};
       if (!clear_of(cols, top_point.head<2>(), f.half.head<2>().norm())) continue;
     } else {
       f.rests_on = tops[rng.integer(0, static_cast<int>(tops.size()) - 1)];
@@ -182,6 +191,35 @@ void add_false(const SynthOptions& o, SynthRng& rng, Layout& L, const std::vecto
 
 }  // namespace
 
+double area_scale(const SynthOptions& options) {
+  return options.max_base <= 8 ? 1.0 : std::sqrt(options.max_base / 8.0);
+}
+
+TableArea table_area(const SynthOptions& options) {
+  const double s = area_scale(options);
+  TableArea a;
+  a.x_half *= s;
+  a.y_min *= s;
+  a.y_max *= s;
+  return a;
+}
+
+Pose yaw_pose(const Eigen::Vector3d& t, double yaw) {
+  Pose p = Pose::Identity();
+  p.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  p.translation() = t;
+  return p;
+}
+
+bool clear_of(const std::vector<Column>& columns, const Eigen::Vector2d& xy, double radius,
+              int skip) {
+  for (std::size_t j = 0; j < columns.size(); ++j) {
+    if (static_cast<int>(j) == skip) continue;
+    if ((columns[j].xy - xy).norm() < radius + columns[j].radius + kClearance) return false;
+  }
+  return true;
+}
+
 Pose look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
   const Eigen::Vector3d z = (target - eye).normalized();
   const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
@@ -196,11 +234,17 @@ Pose look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
 
 Layout random_layout(const SynthOptions& options, SynthRng& rng) {
   Layout L;
-  L.eye = {rng.uniform(-0.08, 0.08), rng.uniform(-0.50, -0.35), rng.uniform(0.70, 0.90)};
-  L.target = {rng.uniform(-0.03, 0.03), rng.uniform(0.02, 0.08), 0.04};
+  const double s = area_scale(options);
+  L.eye = {rng.uniform(-0.08, 0.08) * s, rng.uniform(-0.50, -0.35) * s,
+           rng.uniform(0.70, 0.90) * s};
+  L.target = {rng.uniform(-0.03, 0.03) * s, rng.uniform(0.02, 0.08) * s, 0.04};
   std::vector<Column> columns;
   add_columns(options, rng, L, columns);
   if (rng.chance(options.lean_probability)) add_board(rng, L, columns);
+  if (options.prop_probability > 0 && rng.chance(options.prop_probability))
+    add_prop(rng, L, columns);
+  if (options.aframe_probability > 0 && rng.chance(options.aframe_probability))
+    add_aframe(options, rng, L, columns);
   if (rng.chance(options.hidden_probability)) remove_supporter(rng, L, columns);
   if (rng.chance(options.false_probability)) add_false(options, rng, L, columns);
   return L;

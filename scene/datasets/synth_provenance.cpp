@@ -30,6 +30,14 @@ void for_each_option(SynthOptions& o, F&& f) {
   f("hidden_probability", o.hidden_probability);
   f("false_probability", o.false_probability);
   f("false_on_table_probability", o.false_on_table_probability);
+  f("tower_probability", o.tower_probability);
+  f("touch_probability", o.touch_probability);
+  f("aframe_probability", o.aframe_probability);
+  f("prop_probability", o.prop_probability);
+  f("hidden_under_stack", o.hidden_under_stack);
+  f("min_objects", o.min_objects);
+  f("max_objects", o.max_objects);
+  f("keypoints_per_object", o.keypoints_per_object);
   f("pose_noise_deg", o.pose_noise_deg);
   f("pose_noise_mm", o.pose_noise_mm);
   f("keypoint_noise_px", o.keypoint_noise_px);
@@ -87,8 +95,9 @@ SynthOrigin synth_origin(const std::string& provenance_json) {
     origin.seed = root.at("seed").get<std::uint64_t>();
     origin.index = root.at("index").get<std::size_t>();
     const json& opts = root.at("options");
+    // Options added after a set was written keep their defaults (which draw nothing).
     for_each_option(origin.options, [&](const char* name, auto& v) {
-      v = opts.at(name).get<std::remove_reference_t<decltype(v)>>();
+      if (opts.contains(name)) v = opts.at(name).get<std::remove_reference_t<decltype(v)>>();
     });
     const std::string rule = opts.at("evidence_higher_rule").get<std::string>();
     origin.options.evidence.higher_rule =

@@ -212,5 +212,116 @@ TEST(Synth, InvalidOptionsNameTheField) {
   EXPECT_THROW((void)synth_origin("not json"), SynthError);
 }
 
+// The harder scenes of issue #14: towers with any box removed, bases touching across columns,
+// A-frames, boards against a side face, many objects, the paper's camera with 14 keypoints.
+SynthOptions hard_options() {
+  SynthOptions o;
+  o.image_width = 640;
+  o.image_height = 480;
+  o.focal_px = 525;
+  o.keypoints_per_object = 14;
+  o.pose_noise_deg = 2;
+  o.pose_noise_mm = 4;
+  o.keypoint_noise_px = 1;
+  o.min_base = 3;
+  o.max_base = 6;
+  o.tower_probability = 0.4;
+  o.touch_probability = 0.4;
+  o.aframe_probability = 0.4;
+  o.prop_probability = 0.4;
+  o.hidden_under_stack = true;
+  o.hidden_probability = 0.6;
+  return o;
+}
+
+// Labels of the harder scenes against the evidence of the true poses: false = tilted and
+// interpenetrating; hidden = hovering while stable, or (under a stack) stable, resting on nothing
+// and carrying a box; support = rule r10; every observed object has 8 to 14 keypoints.
+TEST(Synth, HarderScenesAgreeWithTheEvidenceOfTheTruePoses) {
+  const SynthOptions o = hard_options();
+  std::size_t hidden_not_hovering = 0, aframes = 0, touching = 0, towers = 0;
+  for (std::size_t i = 0; i < kScenes; ++i) {
+    const SynthScene s = synth_scene(o, 5, i);
+    const SceneEvidence ev = compute_evidence(s.scene, s.true_poses, EvidenceOptions{});
+    const GroundTruth& gt = *s.scene.ground_truth;
+    const std::set<std::string> h(gt.hidden_ids.begin(), gt.hidden_ids.end());
+    const std::set<std::string> f(gt.false_ids.begin(), gt.false_ids.end());
+    for (std::size_t k = 0; k < s.scene.objects.size(); ++k) {
+      const std::size_t b = k + 1;
+      const SceneObject& obj = s.scene.objects[k];
+      EXPECT_LE(obj.keypoints.model.size(), 14u);
+      EXPECT_GE(obj.keypoints.model.size(), 8u);
+      bool intersects = false, on_something = false, carries = false;
+      for (std::size_t c = 0; c < ev.num_bodies; ++c) {
+        intersects |= ev.at(ev.intersect, b, c);
+        if (ev.at(ev.contact, b, c) && ev.stable[c]) {
+          on_something |= ev.at(ev.higher, b, c);
+          carries |= ev.at(ev.higher, c, b);
+        }
+      }
+      EXPECT_EQ(f.contains(obj.id), intersects && !ev.stable[b]) << "scene " << i << " " << obj.id;
+      const bool hovers = ev.hover[b] && ev.stable[b];
+      const bool under_stack = ev.stable[b] && !on_something && carries && !intersects;
+      EXPECT_EQ(h.contains(obj.id), hovers || under_stack) << "scene " << i << " " << obj.id;
+      hidden_not_hovering += h.contains(obj.id) && !ev.hover[b];
+      if (s.roles[k] == SynthRole::Board && s.rests_on[k] != "T") {
+        const std::size_t on = std::stoul(s.rests_on[k]);
+        aframes += s.roles[on - 1] == SynthRole::Board;
+        EXPECT_TRUE(ev.at(ev.contact, b, on)) << "scene " << i << " board " << obj.id;
+        EXPECT_TRUE(ev.at(ev.contact, b, 0)) << "scene " << i << " board " << obj.id;
+        EXPECT_FALSE(ev.stable[b]);
+      }
+      for (std::size_t c = 1; c < ev.num_bodies; ++c)
+        touching += c > b && ev.at(ev.contact, b, c) && !ev.at(ev.higher, b, c) &&
+                    !ev.at(ev.higher, c, b) && ev.stable[b] && ev.stable[c];
+    }
+    std::size_t stacked = 0;
+    for (auto r : s.roles) stacked += r == SynthRole::Stacked;
+    towers += stacked >= 3;
+  }
+  EXPECT_GE(hidden_not_hovering, 3u);
+  EXPECT_GE(aframes, 2 * 3u);  // each A-frame counts twice
+  EXPECT_GE(touching, 3u);
+  EXPECT_GE(towers, 5u);
+}
+
+TEST(Synth, ManyObjectsAndTheirCount) {
+  SynthOptions o = hard_options();
+  o.min_base = 12;
+  o.max_base = 16;
+  o.stack_probability = 0.8;
+  o.stack3_probability = 0.6;
+  o.tower_probability = 0.1;
+  o.min_objects = 28;
+  o.max_objects = 30;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const SynthScene s = synth_scene(o, 2, i);
+    EXPECT_GE(s.scene.objects.size(), 28u);
+    EXPECT_LE(s.scene.objects.size(), 30u);
+    // Regenerated from its provenance, the scene is the same.
+    const SynthOrigin origin = synth_origin(s.scene.provenance_json);
+    EXPECT_EQ(scene_to_json(synth_scene(origin.options, origin.seed, origin.index).scene),
+              scene_to_json(s.scene));
+  }
+}
+
+TEST(Synth, OptionRangesNameTheField) {
+  SynthOptions o;
+  o.max_base = 15;
+  EXPECT_EQ(o.validate(), "");
+  o.min_base = 20;
+  EXPECT_NE(o.validate().find("max_base: expected min_base (20)..40, got 15"), std::string::npos);
+  o = SynthOptions{};
+  o.min_objects = 10;
+  o.max_objects = 5;
+  EXPECT_NE(o.validate().find("max_objects"), std::string::npos);
+  o = SynthOptions{};
+  o.keypoints_per_object = -1;
+  EXPECT_NE(o.validate().find("keypoints_per_object"), std::string::npos);
+  o = SynthOptions{};
+  o.tower_probability = 2;
+  EXPECT_NE(o.validate().find("tower_probability"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace ksmc::scene
