@@ -52,4 +52,31 @@ std::string describe_evidence_options(const scene::EvidenceOptions& o) {
       higher_rule_name(o.higher_rule), o.higher_margin_m * 1000);
 }
 
+void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
+  cmd.add_option("--noise-scale", o.ddmcmc.noise_scale, "Factor on every object's proposal_sigma")
+      ->capture_default_str();
+  cmd.add_option("--min-sweeps", o.ddmcmc.min_sweeps,
+                 "At least this many sweeps over the objects (iterations = max(--iterations, "
+                 "sweeps x objects); 0: --iterations exactly)")
+      ->capture_default_str();
+  cmd.add_option("--stall-sweeps", o.ddmcmc.stall_sweeps,
+                 "Stop the chain when the best state has not improved in this many sweeps (0: "
+                 "off)")
+      ->capture_default_str();
+  cmd.add_option("--prior-exact-atoms", o.prior.exact.max_component_atoms,
+                 "Prior: enumerate when every component has at most this many atoms (1..40), "
+                 "else variable elimination")
+      ->capture_default_str();
+  cmd.add_option("--prior-elimination-entries", o.prior.max_elimination_entries,
+                 "Prior: variable elimination while its tables stay within this many entries, "
+                 "else approximated (AIS; annealed search for --prior max)")
+      ->capture_default_str();
+  cmd.add_option("--pose-prior-rot", o.likelihood.pose_prior_rot_rad,
+                 "Pose prior sigma for objects without keypoints, radians")
+      ->capture_default_str();
+  cmd.add_option("--pose-prior-trans", o.likelihood.pose_prior_trans_m,
+                 "Pose prior sigma for objects without keypoints, metres")
+      ->capture_default_str();
+}
+
 }  // namespace ksmc::cli

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "scene/analysis/analyze.hpp"
 #include "scene/evidence/evidence.hpp"
 
 namespace CLI {
@@ -16,6 +17,11 @@ namespace ksmc::cli {
 /// --higher-margin (metres) and --higher (centre-above-top | centre), writing into `options`
 /// (which must outlive parsing). Defaults are those of EvidenceOptions.
 void add_evidence_flags(CLI::App& cmd, scene::EvidenceOptions& options);
+
+/// The numeric analysis options shared by `scene analyze` and `scene eval`: --noise-scale,
+/// --min-sweeps, --stall-sweeps, --prior-exact-atoms, --prior-elimination-entries,
+/// --pose-prior-rot, --pose-prior-trans (defaults those of AnalyzeOptions).
+void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& options);
 
 /// One line describing the options, e.g. for --explain output.
 std::string describe_evidence_options(const scene::EvidenceOptions& options);

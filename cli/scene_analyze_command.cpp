@@ -86,6 +86,11 @@ std::string chain_summary(const scene::Scene& sc, const scene::SceneAnalysis& a,
   out += fmt::format("  log likelihood {} -> {}, log prior {} -> {}",
                      value(c.initial.log_likelihood), value(c.best.log_likelihood),
                      value(c.initial.log_prior), value(c.best.log_prior));
+  if (c.converged)
+    out += fmt::format(
+        "  converged: stopped after {} of {} iterations, the best state unchanged "
+        "for {} sweeps\n",
+        c.steps.size(), c.planned_iterations, o.ddmcmc.stall_sweeps);
   out += c.best_iteration < 0 ? std::string(" (the measured poses are best)\n")
                               : fmt::format(" (best at iteration {})\n", c.best_iteration);
   if (!c.initial.violation.empty())
@@ -186,13 +191,13 @@ int run_analyze(AnalyzeFlags& f) {
   if (a.chain.cancelled || interrupt_flag()->load()) {
     return report_interrupted(kCommand,
                               fmt::format("{} of {} DDMCMC iterations", a.chain.steps.size(),
-                                          f.options.ddmcmc.iterations));
+                                          a.chain.planned_iterations));
   }
   if (a.chain.stopped_early) {
     print_note(kCommand,
                fmt::format("time bound of {} s (--max-seconds) reached after {} of {} DDMCMC "
                            "iterations; the answer is the best state of those",
-                           f.max_seconds, a.chain.steps.size(), f.options.ddmcmc.iterations));
+                           f.max_seconds, a.chain.steps.size(), a.chain.planned_iterations));
   }
   std::cout << fmt::format("scene {} ({} objects), rules {}\n", f.scene_path, sc.objects.size(),
                            f.rules_path)
@@ -216,8 +221,6 @@ void add_scene_analyze_command(CLI::App& scene, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--candidates", o.ddmcmc.candidates, "Gaussian candidates per iteration")
       ->capture_default_str();
-  cmd->add_option("--noise-scale", o.ddmcmc.noise_scale, "Factor on every object's proposal_sigma")
-      ->capture_default_str();
   cmd->add_option("--seed", o.ddmcmc.seed, "Seed of the chain and of the samplers")
       ->capture_default_str();
   cmd->add_option("--moves", flags->moves, "object (one object per iteration) or joint")
@@ -234,25 +237,13 @@ void add_scene_analyze_command(CLI::App& scene, Runner& run) {
                   "docs/scene-analysis.md")
       ->capture_default_str();
   cmd->add_option("--samples", flags->samples, "Samples for mcsat/gibbs (default 20000)");
-  cmd->add_option("--prior-exact-atoms", o.prior.exact.max_component_atoms,
-                  "Prior: enumerate components of at most this many atoms exactly (1..40)")
-      ->capture_default_str();
-  cmd->add_option("--prior-elimination-entries", o.prior.max_elimination_entries,
-                  "Prior: larger components by variable elimination while its tables stay within "
-                  "this many entries, else approximated (AIS; annealed search for --prior max)")
-      ->capture_default_str();
-  cmd->add_option("--pose-prior-rot", o.likelihood.pose_prior_rot_rad,
-                  "Pose prior sigma for objects without keypoints, radians")
-      ->capture_default_str();
-  cmd->add_option("--pose-prior-trans", o.likelihood.pose_prior_trans_m,
-                  "Pose prior sigma for objects without keypoints, metres")
-      ->capture_default_str();
   cmd->add_option("--report", flags->report_path, "Write a JSON report of the run");
   cmd->add_option("--graph", flags->graph_path, "Write the scene graph (.dot, .svg or .png)");
   cmd->add_option("--overlay", flags->overlay_path, "Draw the boxes into the camera view (.png)");
   add_max_seconds_option(*cmd, flags->max_seconds,
                          "the chain stops at it with the best state so far, and the final "
                          "marginals' samplers get what is left");
+  add_analysis_flags(*cmd, o);
   add_evidence_flags(*cmd, o.prior.evidence);
   add_warning_flags(*cmd, flags->warnings);
   cmd->callback([&run, flags] { run = [flags] { return run_analyze(*flags); }; });

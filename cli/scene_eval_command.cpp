@@ -319,6 +319,7 @@ void add_scene_eval_command(CLI::App& scene_app, Runner& run) {
                   "or at the true poses of synth scenes (true): which errors the chain adds")
       ->capture_default_str();
   cmd->add_option("--plot", flags->plot_path, "With --sweep: the plot of the scores (.png)");
+  add_analysis_flags(*cmd, o.analyze);
   add_evidence_flags(*cmd, o.analyze.prior.evidence);
   add_warning_flags(*cmd, flags->warnings);
   cmd->callback([&run, flags] { run = [flags] { return run_eval(*flags); }; });

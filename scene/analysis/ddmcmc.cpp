@@ -260,7 +260,19 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
   std::vector<std::vector<Pose>> cand_poses;
   std::vector<double> log_w;
   std::vector<double> cand_object_ll;
-  for (std::uint32_t t = 0; t < options.iterations && n_obj > 0; ++t) {
+  const bool per_object = options.moves == MoveMode::PerObject;
+  result.planned_iterations = options.iterations;
+  if (per_object)
+    result.planned_iterations = static_cast<std::uint32_t>(
+        std::max<std::uint64_t>(options.iterations, std::uint64_t{options.min_sweeps} * n_obj));
+  std::uint32_t last_improvement = 0;  // iteration after which the best state last changed
+  for (std::uint32_t t = 0; t < result.planned_iterations && n_obj > 0; ++t) {
+    // The convergence stop, at the end of a sweep.
+    if (per_object && options.stall_sweeps > 0 && t >= 2 * n_obj && t % n_obj == 0 &&
+        t - last_improvement >= std::uint64_t{options.stall_sweeps} * n_obj) {
+      result.converged = true;
+      break;
+    }
     auto t0 = Clock::now();
     if ((options.cancel != nullptr && options.cancel->load()) || t0 >= options.deadline) {
       result.stopped_early = true;
@@ -387,6 +399,7 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
       if (current.log_posterior() > result.best.log_posterior()) {
         result.best = current;
         result.best_iteration = static_cast<int>(t);
+        last_improvement = t + 1;
       }
     }
     step.log_likelihood = current.log_likelihood;

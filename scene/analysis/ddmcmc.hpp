@@ -35,6 +35,15 @@ struct DdmcmcOptions {
   /// MH iterations (each proposes one move). Default 120: with per-object moves that is 20 sweeps
   /// over a six-object scene, after which the best posterior no longer changes on the examples.
   std::uint32_t iterations = 120;
+  /// With per-object moves, at least this many sweeps over the objects: the chain runs
+  /// max(iterations, min_sweeps * objects) iterations, so that every object of a large scene is
+  /// moved as often as in a small one (default 8: unchanged up to 15 objects, 240 iterations at
+  /// 30). 0: exactly `iterations`.
+  std::uint32_t min_sweeps = 8;
+  /// Convergence stop: with per-object moves, the chain stops after a sweep when the best
+  /// posterior has not improved in this many whole sweeps (after at least two sweeps); reported
+  /// as DdmcmcResult::converged. 0 (default): off, the chain runs all its iterations.
+  std::uint32_t stall_sweeps = 0;
   /// Gaussian candidates per iteration (the paper's n). Default 20.
   std::uint32_t candidates = 20;
   /// Multiplies every object's proposal_sigma (rotation and translation). Default 1.
@@ -112,8 +121,12 @@ struct DdmcmcResult {
   [[nodiscard]] double acceptance_rate() const {
     return steps.empty() ? 0.0 : static_cast<double>(accepted) / static_cast<double>(steps.size());
   }
-  /// The chain stopped before `iterations` (cancel or deadline): steps.size() were done.
+  /// Iterations the chain was to run (iterations, or min_sweeps times the objects).
+  std::uint32_t planned_iterations = 0;
+  /// The chain stopped before planned_iterations (cancel or deadline): steps.size() were done.
   bool stopped_early = false;
+  /// The convergence stop (stall_sweeps) ended the chain before planned_iterations.
+  bool converged = false;
   bool cancelled = false;         ///< stopped by `cancel` (else by the deadline)
   double seconds = 0;             ///< whole chain
   double seconds_likelihood = 0;  ///< candidates and their weights

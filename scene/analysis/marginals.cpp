@@ -1,5 +1,6 @@
 #include "scene/analysis/marginals.hpp"
 
+#include <chrono>
 #include <unordered_map>
 
 #include "engine/ground/grounder.hpp"
@@ -64,8 +65,19 @@ SceneMarginals infer_scene_marginals(const SceneModel& sm, const SceneEvidence& 
       try {
         r = engine::infer_exact(*net, options.exact);
       } catch (const engine::InferenceError& e) {
-        r = engine::infer_mcsat(*net, options.mcsat);
-        out.message = std::string("exact inference refused (") + e.what() + "); used MC-SAT";
+        // Too large to enumerate: variable elimination (exact), else MC-SAT.
+        const auto t0 = std::chrono::steady_clock::now();
+        if (auto p = marginals_elimination(*net, options.max_elimination_entries)) {
+          r = engine::InferenceResult{};
+          r.method = "exact";
+          r.marginals = std::move(*p);
+          r.converged = true;
+          r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          out.message = "exact by variable elimination (components above the enumeration bound)";
+        } else {
+          r = engine::infer_mcsat(*net, options.mcsat);
+          out.message = std::string("exact inference refused (") + e.what() + "); used MC-SAT";
+        }
       }
       break;
     case QueryMethod::Exact:

@@ -15,7 +15,7 @@
 namespace ksmc::scene {
 
 enum class QueryMethod {
-  Auto,   ///< exact when every component is within the enumeration bound, else MC-SAT
+  Auto,   ///< exact: enumeration or variable elimination; MC-SAT past both bounds
   Exact,  ///< enumeration per component (fails on a component above the bound)
   McSat,  ///< MC-SAT with mcsat.sampler.samples samples
   Gibbs,  ///< Gibbs sampling
@@ -29,7 +29,15 @@ struct MarginalOptions {
   /// Default Auto: exact values are deterministic and, for the table-top rules, take well under
   /// a millisecond for scenes up to a dozen objects; MC-SAT is used past the bound.
   QueryMethod method = QueryMethod::Auto;
-  engine::ExactOptions exact;
+  /// Enumeration bound of Auto and Exact (default 16 atoms a component); Auto reduces larger
+  /// components by variable elimination (marginals_elimination, exact) while its tables stay
+  /// within max_elimination_entries, and falls back to MC-SAT past that.
+  engine::ExactOptions exact = [] {
+    engine::ExactOptions e;
+    e.max_component_atoms = 16;
+    return e;
+  }();
+  std::uint64_t max_elimination_entries = std::uint64_t{1} << 20;
   /// MC-SAT defaults here: 20000 samples after 500 burn-in, which keeps the marginals of the
   /// example scenes within about +-0.01 of exact across seeds.
   engine::McSatOptions mcsat = [] {

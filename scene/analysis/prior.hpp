@@ -100,10 +100,18 @@ struct PriorApproxOptions {
 struct MlnPriorOptions {
   EvidenceOptions evidence;  ///< tolerances of the scene predicates
   PriorMode mode = PriorMode::Mean;
-  /// Exact enumeration bound per component (engine default 26 unknown atoms). Components above it
-  /// are reduced by variable elimination (still exact) when its largest table stays within
-  /// max_elimination_entries; otherwise approximated (`approximate`, PriorApproxOptions).
-  engine::ExactOptions exact;
+  /// Exact enumeration bound per component: networks whose components all have at most this many
+  /// unknown atoms are enumerated (2^12 states at most), the others reduced by variable
+  /// elimination (still exact, and far cheaper on the table-top rules' star-shaped components:
+  /// a 30-object scene takes about 2 ms instead of 1-3 s) when its largest table stays within
+  /// max_elimination_entries; otherwise approximated (`approximate`, PriorApproxOptions). The
+  /// exact/approximate split is thus made by the tables' cost, not by a number of atoms. Default
+  /// 12 (it was the engine's 26 until issue #14).
+  engine::ExactOptions exact = [] {
+    engine::ExactOptions e;
+    e.max_component_atoms = 12;
+    return e;
+  }();
   /// Bound on the number of entries of any table built by variable elimination (default 2^22).
   std::uint64_t max_elimination_entries = std::uint64_t{1} << 22;
   /// Approximate components past the elimination bound (default true); false throws PriorError.
@@ -170,6 +178,13 @@ class MlnScenePrior : public ScenePrior {
 /// -inf when the hard features cannot be satisfied. Throws PriorError past `max_entries`.
 [[nodiscard]] double log_max_score_elimination(const engine::GroundNetwork& net,
                                                std::uint64_t max_entries);
+
+/// Exact marginal probability of every atom of the network (indexed like its atoms), by variable
+/// elimination per connected component: P(v) = Z(v = 1) / Z, one elimination per atom. nullopt
+/// when a table would exceed `max_entries` or the hard formulas cannot hold. Used for the final
+/// marginals of components too large to enumerate (a table with 30 objects on it is a star).
+[[nodiscard]] std::optional<std::vector<double>> marginals_elimination(
+    const engine::GroundNetwork& net, std::uint64_t max_entries);
 
 /// The reduction of the query atoms of a network, per connected component.
 struct QueryReduction {

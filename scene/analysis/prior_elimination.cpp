@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <string>
 
 #include "scene/analysis/prior_factors.hpp"
@@ -240,6 +241,28 @@ QueryReduction reduce_query_atoms(const engine::GroundNetwork& net, ReduceKind k
   }
   out.std_error = std::sqrt(variance);
   return out;
+}
+
+std::optional<std::vector<double>> marginals_elimination(const engine::GroundNetwork& net,
+                                                         std::uint64_t max_entries) {
+  using namespace detail;
+  std::vector<double> p(net.num_atoms(), 0.5);  // an atom in no factor: either value
+  try {
+    for (const Component& c : network_components(net, ReduceKind::Sum, max_entries)) {
+      const double log_z = eliminate_component(c, ReduceKind::Sum, max_entries);
+      if (log_z == kNegInf) return std::nullopt;  // the hard rules cannot hold
+      Component clamped = c;
+      clamped.factors.emplace_back();
+      for (const std::uint32_t v : c.atoms) {
+        // Z(v = 1) / Z: the component with one more factor that forbids v = 0.
+        clamped.factors.back() = Factor{{v}, {kNegInf, 0.0}};
+        p[v] = std::exp(eliminate_component(clamped, ReduceKind::Sum, max_entries) - log_z);
+      }
+    }
+  } catch (const TooLarge&) {
+    return std::nullopt;
+  }
+  return p;
 }
 
 double log_partition_elimination(const engine::GroundNetwork& net, std::uint64_t max_entries) {
