@@ -147,10 +147,13 @@ TEST(Analyze, ReportJson) {
   const auto f = fig1();
   AnalyzeOptions o;
   o.ddmcmc.iterations = 12;
+  o.ddmcmc.min_sweeps = 0;  // exactly 12 iterations
   const SceneAnalysis a = analyze_scene(f.scene, f.model, o);
   const auto j = nlohmann::json::parse(analysis_report_json(f.scene, a, o, "rules.mln"));
   EXPECT_EQ(j["format"], "ksmc-scene-analysis");
   EXPECT_EQ(j["iterations"].size(), 12u);
+  EXPECT_EQ(j["planned_iterations"], 12);
+  EXPECT_EQ(j["converged"], false);
   EXPECT_EQ(j["options"]["iterations"], 12);
   EXPECT_DOUBLE_EQ(j["acceptance_rate"].get<double>(), a.chain.acceptance_rate());
   EXPECT_EQ(j["before"]["poses_table_frame"].size(), 6u);

@@ -84,6 +84,7 @@ TEST(Ddmcmc, StepsFollowThePaperRatio) {
   FakePrior prior(s, 3.0);
   DdmcmcOptions opt;
   opt.iterations = 30;
+  opt.min_sweeps = 0;  // exactly 30 iterations
   const DdmcmcResult r = run_ddmcmc(s, lik, prior, opt);
   ASSERT_EQ(r.steps.size(), 30u);
   double prev_prior = r.initial.log_prior;
@@ -171,6 +172,37 @@ TEST(Ddmcmc, ReproducibleForASeed) {
       differs |= a.steps[t].proposal_log_likelihood != c.steps[t].proposal_log_likelihood;
     EXPECT_TRUE(differs);
   }
+}
+
+// Loop control (issue #14): per-object chains run at least min_sweeps sweeps; the convergence
+// stop ends a chain whose best state stays put, at the end of a sweep.
+TEST(Ddmcmc, SweepsScaleWithTheObjectsAndTheChainStopsWhenConverged) {
+  Scene s = testing::fig1_like_scene(15);
+  testing::perturb_poses(s, 0.03, 0.004, 2);
+  const Likelihood lik(s);
+  const std::size_t n = s.objects.size();
+  DdmcmcOptions opt;
+  opt.pnp_candidate = false;
+  opt.iterations = 5;
+  opt.min_sweeps = 3;
+  FakePrior prior(s, 2.0);
+  const auto scaled = run_ddmcmc(s, lik, prior, opt);
+  EXPECT_EQ(scaled.planned_iterations, 3 * n);
+  EXPECT_EQ(scaled.steps.size(), 3 * n);
+  EXPECT_FALSE(scaled.converged);
+  opt.min_sweeps = 0;
+  EXPECT_EQ(run_ddmcmc(s, lik, prior, opt).steps.size(), 5u);
+  opt.moves = MoveMode::Joint;
+  opt.min_sweeps = 3;
+  EXPECT_EQ(run_ddmcmc(s, lik, prior, opt).steps.size(), 5u);  // sweeps count per-object moves
+  opt.moves = MoveMode::PerObject;
+  opt.iterations = 2000;
+  opt.stall_sweeps = 2;
+  const auto stopped = run_ddmcmc(s, lik, prior, opt);
+  EXPECT_TRUE(stopped.converged);
+  EXPECT_LT(stopped.steps.size(), 2000u);
+  EXPECT_EQ(stopped.steps.size() % n, 0u);
+  EXPECT_GE(stopped.steps.size(), static_cast<std::size_t>(stopped.best_iteration + 1 + 2 * n));
 }
 
 TEST(Ddmcmc, JointMovesImproveToo) {

@@ -127,6 +127,27 @@ TEST(PriorElimination, MatchesExactEnumeration) {
   EXPECT_NEAR(log_partition_elimination(net, 1 << 20), engine::log_partition_exact(net), 1e-9);
 }
 
+// The final marginals of large components (issue #14): one elimination per atom, against
+// enumeration.
+TEST(PriorElimination, MarginalsMatchExactEnumeration) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const auto net = random_network(seed + 40, 6 + seed, 10 + 2 * seed, seed % 2 == 0);
+    const auto got = marginals_elimination(net, 1 << 20);
+    engine::InferenceResult want;
+    try {
+      want = engine::infer_exact(net, engine::ExactOptions{});
+    } catch (const engine::InferenceError&) {
+      EXPECT_FALSE(got.has_value()) << seed;  // the hard features cannot hold
+      continue;
+    }
+    ASSERT_TRUE(got.has_value()) << seed;
+    ASSERT_EQ(got->size(), net.num_atoms());
+    for (std::size_t a = 0; a < net.num_atoms(); ++a)
+      EXPECT_NEAR((*got)[a], want.marginals[a], 1e-9) << "seed " << seed << " atom " << a;
+  }
+  EXPECT_FALSE(marginals_elimination(random_network(3, 12, 30, false), 2).has_value());
+}
+
 TEST(PriorElimination, StarBeyondTheEnumerationBoundStaysExact) {
   // One hub atom tied to 40 leaves: 41 atoms in one component, treewidth 1.
   engine::GroundNetwork net;
