@@ -1,8 +1,10 @@
 // `ksmc scene analyze SCENE.json -r RULES.mln`: knowledge-supervised DDMCMC over the poses, then
 // the scene graph with the query marginals (paper, "Data Driven MCMC" and result figures).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -29,6 +31,7 @@ struct AnalyzeFlags {
   std::string moves = "object";
   std::string method = "auto";
   std::string prior = "mean";
+  std::string likelihood = "gaussian";
   std::uint32_t samples = 0;  // 0 = the method's default
   bool no_pnp = false;
   std::string report_path, graph_path, overlay_path;
@@ -52,6 +55,9 @@ std::string check_flags(AnalyzeFlags& f) {
   auto prior = scene::parse_prior_mode(f.prior);
   if (!prior) return "--prior: expected 'mean', 'sum' or 'max', got '" + f.prior + "'";
   f.options.prior.mode = *prior;
+  auto model = scene::parse_likelihood_model(f.likelihood);
+  if (!model) return "--likelihood: expected 'gaussian' or 'robust', got '" + f.likelihood + "'";
+  f.options.likelihood.model = *model;
   auto method = scene::parse_query_method(f.method);
   if (!method) return "--method: expected auto, exact, mcsat or gibbs, got '" + f.method + "'";
   f.options.marginals.method = *method;
@@ -88,6 +94,24 @@ std::string chain_summary(const scene::Scene& sc, const scene::SceneAnalysis& a,
                      value(c.initial.log_prior), value(c.best.log_prior));
   out += c.best_iteration < 0 ? std::string(" (the measured poses are best)\n")
                               : fmt::format(" (best at iteration {})\n", c.best_iteration);
+  if (o.likelihood.model == scene::LikelihoodModel::Robust)
+    out += fmt::format("  likelihood robust (Gaussian-uniform mixture, outlier fraction {:g})\n",
+                       o.likelihood.outlier_fraction);
+  std::vector<std::string> unobserved;
+  for (const auto& obj : sc.objects)
+    if (obj.keypoints.num_observations() == 0) unobserved.push_back(obj.id);
+  if (!unobserved.empty())
+    out += fmt::format("  no observations of {}: scored by the pose prior around the estimate{}\n",
+                       fmt::join(unobserved, " "),
+                       std::any_of(sc.objects.begin(), sc.objects.end(),
+                                   [](const auto& obj) { return !obj.hypotheses.empty(); })
+                           ? " and its hypotheses"
+                           : "");
+  std::size_t jumps = 0, jumps_accepted = 0;
+  for (const auto& s : c.steps)
+    if (s.hypothesis_jump) ++jumps, jumps_accepted += s.accepted ? 1 : 0;
+  if (jumps > 0)
+    out += fmt::format("  jumps to hypotheses: {} proposed, {} accepted\n", jumps, jumps_accepted);
   if (!c.initial.violation.empty())
     out += "  the measured poses break a hard rule: " + c.initial.violation + "\n";
   if (auto changes = scene::evidence_changes(sc, c.initial.evidence, c.best.evidence);
@@ -163,6 +187,7 @@ int run_analyze(AnalyzeFlags& f) {
     print_file_error(kCommand, f.scene_path, e.what());
     return kBadInput;
   }
+  for (const std::string& w : sc.warnings) print_warning(kCommand, f.scene_path + ": " + w);
   grammar::SourceManager sources;
   grammar::Diagnostics diags(f.warnings.options());
   auto model = scene::load_scene_rules(f.rules_path, sc, sources, diags);
@@ -246,6 +271,13 @@ void add_scene_analyze_command(CLI::App& scene, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--pose-prior-trans", o.likelihood.pose_prior_trans_m,
                   "Pose prior sigma for objects without keypoints, metres")
+      ->capture_default_str();
+  cmd->add_option("--likelihood", flags->likelihood,
+                  "gaussian (the paper's sensor model) or robust (Gaussian-uniform mixture per "
+                  "observation, for outlier matches)")
+      ->capture_default_str();
+  cmd->add_option("--outlier-fraction", o.likelihood.outlier_fraction,
+                  "Robust likelihood: prior probability that an observation is an outlier")
       ->capture_default_str();
   cmd->add_option("--report", flags->report_path, "Write a JSON report of the run");
   cmd->add_option("--graph", flags->graph_path, "Write the scene graph (.dot, .svg or .png)");

@@ -29,7 +29,7 @@ constexpr const char* kCommand = "ksmc scene eval";
 
 struct EvalFlags {
   std::string dir, rules_path, format = "text", output_path, sweep, plot_path, poses = "best",
-                               prior = "mean";
+                               prior = "mean", likelihood = "gaussian";
   bool no_pnp = false;
   scene::EvalOptions options;
   WarningFlags warnings;
@@ -264,6 +264,10 @@ int run_eval(EvalFlags& f) {
     f.options.poses = scene::EvalPoses::True;
   else
     return fail("--poses: expected best, measured or true, got '" + f.poses + "'");
+  if (auto m = scene::parse_likelihood_model(f.likelihood))
+    f.options.analyze.likelihood.model = *m;
+  else
+    return fail("--likelihood: expected 'gaussian' or 'robust', got '" + f.likelihood + "'");
   if (auto e = f.options.validate(); !e.empty()) return fail("invalid option: " + e);
   if (auto e = check_output_path(f.output_path, "-o"); !e.empty()) return fail(e);
   if (auto e = check_output_path(f.plot_path, "--plot"); !e.empty()) return fail(e);
@@ -307,6 +311,11 @@ void add_scene_eval_command(CLI::App& scene_app, Runner& run) {
   cmd->add_flag("--no-pnp", flags->no_pnp, "Gaussian noise candidates only");
   cmd->add_option("--prior", flags->prior,
                   "Prior of a scene graph, as in scene analyze: mean, sum or max")
+      ->capture_default_str();
+  cmd->add_option("--likelihood", flags->likelihood, "gaussian or robust, as in scene analyze")
+      ->capture_default_str();
+  cmd->add_option("--outlier-fraction", o.analyze.likelihood.outlier_fraction,
+                  "Robust likelihood: prior probability that an observation is an outlier")
       ->capture_default_str();
   cmd->add_option("--format", flags->format, "text or json")->capture_default_str();
   cmd->add_option("-o,--output", flags->output_path, "Write the table or JSON here (atomically)");

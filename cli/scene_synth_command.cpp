@@ -24,6 +24,8 @@ struct SynthFlags {
   std::uint64_t seed = 1;
   std::string output_dir;
   std::string pose_noise;  // "DEG,MM"
+  std::string sensor = "mono";
+  std::string depth_sigma;  // "C0,C2"
   scene::SynthOptions options;
 };
 
@@ -98,6 +100,22 @@ int run_synth(SynthFlags& f) {
   };
   if (!f.pose_noise.empty())
     if (auto e = parse_pose_noise(f.pose_noise, f.options); !e.empty()) return error(e);
+  if (f.sensor == "mono")
+    f.options.sensor = scene::SynthSensor::Mono;
+  else if (f.sensor == "stereo")
+    f.options.sensor = scene::SynthSensor::Stereo;
+  else if (f.sensor == "rgbd")
+    f.options.sensor = scene::SynthSensor::Rgbd;
+  else
+    return error("--sensor: expected mono, stereo or rgbd, got '" + f.sensor + "'");
+  if (!f.depth_sigma.empty()) {
+    scene::SynthOptions tmp;
+    if (!parse_pose_noise(f.depth_sigma, tmp).empty())
+      return error("--depth-sigma: expected C0,C2 (two numbers, e.g. 0.0005,0.0014), got '" +
+                   f.depth_sigma + "'");
+    f.options.depth_c0 = tmp.pose_noise_deg;
+    f.options.depth_c2 = tmp.pose_noise_mm;
+  }
   if (f.count < 1 || f.count > 100000) return error("--count: expected 1..100000");
   if (auto e = f.options.validate(); !e.empty()) return error("invalid option: " + e);
   if (auto e = check_output_dir(f.output_dir); !e.empty()) return error(e);
@@ -125,6 +143,12 @@ int run_synth(SynthFlags& f) {
       "outliers {:g})\n  objects {}, hidden {}, false {}, leaning boards {}, support edges {}\n",
       f.count, f.output_dir, f.seed, o.pose_noise_deg, o.pose_noise_mm, o.keypoint_noise_px,
       o.outlier_fraction, objects, hidden, false_estimates, boards, support);
+  if (o.sensor != scene::SynthSensor::Mono)
+    std::cout << fmt::format(
+        "  sensor {}{}\n", f.sensor,
+        o.sensor == scene::SynthSensor::Stereo
+            ? fmt::format(", baseline {:g} m", o.baseline_m)
+            : fmt::format(", depth sigma {:g} + {:g} z^2 m", o.depth_c0, o.depth_c2));
   return kOk;
 }
 
@@ -172,6 +196,13 @@ void add_scene_synth_command(CLI::App& scene_app, Runner& run) {
   cmd->add_option("--image-height", o.image_height, "Camera image height, pixels")
       ->capture_default_str();
   cmd->add_option("--focal-px", o.focal_px, "Camera focal length, pixels")->capture_default_str();
+  cmd->add_option("--sensor", flags->sensor,
+                  "mono (one camera), stereo (a second camera at +baseline along x) or rgbd "
+                  "(a depth for every keypoint); stereo and rgbd write version-2 scenes")
+      ->capture_default_str();
+  cmd->add_option("--baseline", o.baseline_m, "Stereo baseline, metres")->capture_default_str();
+  cmd->add_option("--depth-sigma", flags->depth_sigma,
+                  "RGB-D depth noise C0,C2: sigma = C0 + C2 z^2 metres [0.0005,0.0014]");
   cmd->callback([&run, flags] { run = [flags] { return run_synth(*flags); }; });
 }
 

@@ -2,6 +2,7 @@
 add_executable(bench_scene
   evidence_bench.cpp
   ddmcmc_bench.cpp
+  sensors_bench.cpp
 )
 ksmc_target_defaults(bench_scene)
 target_link_libraries(bench_scene PRIVATE ksmc::scene benchmark::benchmark benchmark::benchmark_main)

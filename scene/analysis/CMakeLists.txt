@@ -8,6 +8,7 @@ add_library(ksmc_scene_analysis
   prior_approx.cpp
   evidence_key.cpp
   ddmcmc.cpp
+  ddmcmc_moves.cpp
   marginals.cpp
   scene_graph.cpp
   analyze.cpp

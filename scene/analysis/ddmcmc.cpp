@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "scene/analysis/ddmcmc_moves.hpp"
 #include "scene/analysis/pnp.hpp"
 #include "scene/model/box.hpp"
 
@@ -191,6 +192,7 @@ std::string DdmcmcOptions::validate() const {
   if (!(pnp_rate >= 0 && pnp_rate <= 1)) return "pnp_rate: must be in [0, 1]";
   if (!(data_driven_fraction >= 0 && data_driven_fraction <= 1))
     return "data_driven_fraction: must be in [0, 1]";
+  if (!(hypothesis_rate >= 0 && hypothesis_rate <= 1)) return "hypothesis_rate: must be in [0, 1]";
   return {};
 }
 
@@ -249,11 +251,12 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
   std::vector<WeakDirection> weak(n_obj);
   if (options.pnp_candidate)
     for (std::size_t i = 0; i < n_obj; ++i) {
-      pnp[i] = pnp_pose(scene, i, scene.objects[i].pose_table);
+      pnp[i] = pnp_pose(scene, likelihood, i, scene.objects[i].pose_table);
       if (pnp[i] && options.data_driven_fraction > 0)
         laplace[i] = laplace_factor(likelihood, i, *pnp[i]);
       if (laplace[i]) weak[i] = weak_direction(*laplace[i]);
     }
+  const HypothesisJumps jumps(scene, likelihood, options.noise_scale);
   const auto n_data_driven =
       static_cast<std::uint32_t>(std::lround(options.data_driven_fraction * options.candidates));
 
@@ -276,7 +279,21 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
     const double u_pnp = uniform(rng);
     const bool first_sweep = options.moves == MoveMode::PerObject ? t < n_obj : t == 0;
     const bool offer_pnp = first_sweep || u_pnp < options.pnp_rate;
-    if (options.moves == MoveMode::PerObject) {
+    // A data-driven jump to a hypothesis (ddmcmc_moves.hpp); log q(current) - log q(proposal).
+    double jump_log_q_ratio = 0;
+    if (options.moves == MoveMode::PerObject && jumps.has(t % n_obj) &&
+        uniform(rng) < options.hypothesis_rate) {
+      const std::size_t i = t % n_obj;
+      step.object = static_cast<int>(i);
+      step.hypothesis_jump = true;
+      std::vector<Pose> c = current.poses;
+      c[i] = jumps.propose(i, rng);
+      jump_log_q_ratio = jumps.log_density(i, current.poses[i]) - jumps.log_density(i, c[i]);
+      const double ll = likelihood.object_log_likelihood(i, c[i]);
+      cand_object_ll.push_back(ll);
+      log_w.push_back(total_ll - object_ll[i] + ll);
+      cand_poses.push_back(std::move(c));
+    } else if (options.moves == MoveMode::PerObject) {
       const std::size_t i = t % n_obj;
       step.object = static_cast<int>(i);
       const auto& sig = scene.objects[i].proposal;
@@ -367,8 +384,12 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
     step.proposal_log_prior = pe.log_prior;
     const std::string key = evidence_key(pe.evidence);
     step.evidence_changed = key != current_key;
-    step.log_acceptance = log_acceptance_ratio(current.log_posterior(), log_w[best] + pe.log_prior,
-                                               log_w, current.log_likelihood, best);
+    step.log_acceptance =
+        step.hypothesis_jump
+            ? jump_log_acceptance(current.log_posterior(), log_w[best] + pe.log_prior, 0.0,
+                                  -jump_log_q_ratio)
+            : log_acceptance_ratio(current.log_posterior(), log_w[best] + pe.log_prior, log_w,
+                                   current.log_likelihood, best);
     // Always draw u so the random stream does not depend on the outcome of earlier steps.
     const double u = uniform(rng);
     step.accepted = step.log_acceptance >= 0 || std::log(u) < step.log_acceptance;

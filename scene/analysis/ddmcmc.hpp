@@ -68,6 +68,11 @@ struct DdmcmcOptions {
   /// smallest shift (0.5 mm steps, within 3 sigma) after which it interpenetrates nothing (the
   /// evidence tolerances below decide). Default on.
   bool resolve_candidate = true;
+  /// Probability that a per-object move of an object with hypotheses is a data-driven jump to
+  /// one of them instead (scene/analysis/ddmcmc_moves.hpp: an independence proposal whose
+  /// density enters the MH ratio). Default 0.2. Objects without hypotheses draw nothing for it,
+  /// so their chains are those of earlier versions.
+  double hypothesis_rate = 0.2;
   /// Tolerances for the knowledge-driven candidates; analyze_scene copies the prior's.
   EvidenceOptions evidence;
   /// When set and true, the chain stops before its next iteration (Ctrl-C); may be null.
@@ -80,8 +85,9 @@ struct DdmcmcOptions {
 
 /// One iteration of the chain.
 struct DdmcmcStep {
-  int object = -1;        ///< moved object index, -1 for a joint move
-  bool pnp_best = false;  ///< the proposal was the PnP candidate
+  int object = -1;               ///< moved object index, -1 for a joint move
+  bool pnp_best = false;         ///< the proposal was the PnP candidate
+  bool hypothesis_jump = false;  ///< the move was a jump to a hypothesis (ddmcmc_moves.hpp)
   double proposal_log_likelihood = 0;
   double proposal_log_prior = 0;
   double log_acceptance = 0;  ///< log of the MH ratio (before min(1, .))

@@ -1,5 +1,6 @@
 #include "scene/analysis/likelihood.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -8,25 +9,64 @@
 #include "scene/model/camera.hpp"
 
 namespace ksmc::scene {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// log(exp(a) + exp(b)).
+double log_add(double a, double b) {
+  const double m = std::max(a, b);
+  if (m == -kInf) return -kInf;
+  return m + std::log1p(std::exp(-std::abs(a - b)));
+}
+
+}  // namespace
+
+std::optional<LikelihoodModel> parse_likelihood_model(const std::string& name) {
+  if (name == "gaussian") return LikelihoodModel::Gaussian;
+  if (name == "robust") return LikelihoodModel::Robust;
+  return std::nullopt;
+}
+
+const char* likelihood_model_name(LikelihoodModel m) {
+  return m == LikelihoodModel::Robust ? "robust" : "gaussian";
+}
 
 std::string LikelihoodOptions::validate() const {
   if (!(pose_prior_rot_rad > 0) || !std::isfinite(pose_prior_rot_rad))
     return "pose_prior_rot_rad: must be a positive number";
   if (!(pose_prior_trans_m > 0) || !std::isfinite(pose_prior_trans_m))
     return "pose_prior_trans_m: must be a positive number";
+  if (!(outlier_fraction > 0 && outlier_fraction < 1)) return "outlier_fraction: must be in (0, 1)";
+  if (!(depth_outlier_range_m > 0) || !std::isfinite(depth_outlier_range_m))
+    return "depth_outlier_range_m: must be a positive number";
   return {};
 }
 
 Likelihood::Likelihood(const Scene& scene, const LikelihoodOptions& options)
-    : camera_(scene.camera), T_sensor_table_(scene.table.T_sensor_table), options_(options) {
+    : options_(options), robust_(options.model == LikelihoodModel::Robust) {
   if (auto e = options.validate(); !e.empty()) throw std::invalid_argument(e);
-  if (auto e = camera_projection_error(scene.camera); !e.empty()) throw std::invalid_argument(e);
-  const double sx = scene.camera.sigma_x_px, sy = scene.camera.sigma_y_px;
-  if (!(sx > 0) || !(sy > 0))
-    throw std::invalid_argument("camera.keypoint_sigma_px: must be positive");
-  inv_2sx2_ = 1.0 / (2 * sx * sx);
-  inv_2sy2_ = 1.0 / (2 * sy * sy);
-  log_norm_per_point_ = -std::log(2 * std::numbers::pi * sx * sy);
+  const double F = options.outlier_fraction;
+  log_inlier_ = robust_ ? std::log1p(-F) : 0.0;
+  log_outlier_depth_ = std::log(F / options.depth_outlier_range_m);
+  for (std::size_t c = 0; c < scene.num_cameras(); ++c) {
+    const Camera& cam = scene.camera_at(c);
+    if (auto e = camera_projection_error(cam); !e.empty()) throw std::invalid_argument(e);
+    const double sx = cam.sigma_x_px, sy = cam.sigma_y_px;
+    if (!(sx > 0) || !(sy > 0))
+      throw std::invalid_argument("camera.keypoint_sigma_px: must be positive");
+    CameraTerm t;
+    t.camera = cam;
+    t.T_camera_table = cam.T_sensor_camera.inverse() * scene.table.T_sensor_table;
+    t.inv_2sx2 = 1.0 / (2 * sx * sx);
+    t.inv_2sy2 = 1.0 / (2 * sy * sy);
+    t.inv_sx = 1.0 / sx;
+    t.inv_sy = 1.0 / sy;
+    t.log_norm_per_point = -std::log(2 * std::numbers::pi * sx * sy);
+    t.log_outlier = std::log(F / (static_cast<double>(cam.width) * cam.height));
+    cameras_.push_back(std::move(t));
+  }
+  if (scene.depth) T_depth_table_ = cameras_.at(scene.depth->camera).T_camera_table;
   const double sr = options.pose_prior_rot_rad, st = options.pose_prior_trans_m;
   log_norm_pose_ = -3 * std::log(sr * std::sqrt(2 * std::numbers::pi)) -
                    3 * std::log(st * std::sqrt(2 * std::numbers::pi));
@@ -36,35 +76,110 @@ Likelihood::Likelihood(const Scene& scene, const LikelihoodOptions& options)
       throw std::invalid_argument("objects[id " + o.id +
                                   "].keypoints: the scene has no camera to project them with");
     ObjectTerm term;
-    const auto n =
-        static_cast<Eigen::Index>(std::min(o.keypoints.model.size(), o.keypoints.image.size()));
-    term.model.resize(3, n);
-    term.image.resize(2, n);
-    for (Eigen::Index k = 0; k < n; ++k) {
-      term.model.col(k) = o.keypoints.model[k];
-      term.image.col(k) = o.keypoints.image[k];
+    const std::size_t n = o.keypoints.model.size();
+    for (std::size_t c = 0; c < scene.num_cameras() && n > 0; ++c) {
+      if (c > 0 && c - 1 >= o.keypoints.other_views.size()) break;
+      const auto& pixels = o.keypoints.view(c);
+      View v;
+      v.camera = c;
+      std::vector<std::size_t> seen;
+      for (std::size_t k = 0; k < std::min(n, pixels.size()); ++k)
+        if (std::isfinite(pixels[k].x())) seen.push_back(k);
+      if (seen.empty()) continue;
+      v.model.resize(3, static_cast<Eigen::Index>(seen.size()));
+      v.image.resize(2, static_cast<Eigen::Index>(seen.size()));
+      for (std::size_t j = 0; j < seen.size(); ++j) {
+        v.model.col(static_cast<Eigen::Index>(j)) = o.keypoints.model[seen[j]];
+        v.image.col(static_cast<Eigen::Index>(j)) = pixels[seen[j]];
+      }
+      term.observations += seen.size();
+      term.views.push_back(std::move(v));
     }
-    term.measured = o.pose_table;
+    if (scene.depth && !o.keypoints.depth_m.empty()) {
+      std::vector<std::size_t> seen;
+      for (std::size_t k = 0; k < std::min(n, o.keypoints.depth_m.size()); ++k)
+        if (std::isfinite(o.keypoints.depth_m[k])) seen.push_back(k);
+      const auto m = static_cast<Eigen::Index>(seen.size());
+      term.depth.model.resize(3, m);
+      term.depth.depth.resize(m);
+      term.depth.inv_sigma.resize(m);
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const double z = o.keypoints.depth_m[seen[static_cast<std::size_t>(j)]];
+        const double sigma = scene.depth->sigma_m(z);
+        term.depth.model.col(j) = o.keypoints.model[seen[static_cast<std::size_t>(j)]];
+        term.depth.depth(j) = z;
+        term.depth.inv_sigma(j) = 1.0 / sigma;
+        term.depth.log_norm -= std::log(std::sqrt(2 * std::numbers::pi) * sigma);
+      }
+      term.observations += seen.size();
+    }
+    // The pose prior's mixture: weights proportional to the scores when every pose has one.
+    bool all_scored = o.score.has_value();
+    for (const auto& h : o.hypotheses) all_scored = all_scored && h.score.has_value();
+    double total = 0;
+    term.anchors.push_back({o.pose_table, all_scored ? *o.score : 1.0});
+    for (const auto& h : o.hypotheses)
+      term.anchors.push_back({h.pose_table, all_scored ? *h.score : 1.0});
+    for (const auto& a : term.anchors) total += a.log_weight;
+    for (auto& a : term.anchors)
+      a.log_weight = total > 0 ? std::log(a.log_weight / total)
+                               : -std::log(static_cast<double>(term.anchors.size()));
     objects_.push_back(std::move(term));
   }
 }
 
+double Likelihood::pose_prior(const ObjectTerm& o, const Pose& pose_table) const {
+  const double sr = options_.pose_prior_rot_rad, st = options_.pose_prior_trans_m;
+  double out = -kInf;
+  for (const Anchor& a : o.anchors) {
+    const Eigen::AngleAxisd err(a.pose.linear().transpose() * pose_table.linear());
+    const double angle2 = err.angle() * err.angle();
+    const double dt2 = (pose_table.translation() - a.pose.translation()).squaredNorm();
+    out =
+        log_add(out, a.log_weight + log_norm_pose_ - angle2 / (2 * sr * sr) - dt2 / (2 * st * st));
+  }
+  return out;
+}
+
+double Likelihood::view_term(const View& v, const Pose& pose_table) const {
+  const CameraTerm& c = cameras_[v.camera];
+  Eigen::Matrix2Xd pixels;
+  project_points(c.camera, c.T_camera_table * pose_table, v.model, pixels);
+  const Eigen::Matrix2Xd d = pixels - v.image;
+  if (!robust_) {
+    const double sum = c.inv_2sx2 * d.row(0).squaredNorm() + c.inv_2sy2 * d.row(1).squaredNorm();
+    if (std::isnan(sum)) return -kInf;
+    return static_cast<double>(v.model.cols()) * c.log_norm_per_point - sum;
+  }
+  double total = 0;
+  const double in = log_inlier_ + c.log_norm_per_point;
+  for (Eigen::Index k = 0; k < d.cols(); ++k) {
+    const double q = c.inv_2sx2 * d(0, k) * d(0, k) + c.inv_2sy2 * d(1, k) * d(1, k);
+    if (std::isnan(q)) return -kInf;
+    total += log_add(in - q, c.log_outlier);
+  }
+  return total;
+}
+
+double Likelihood::depth_term(const DepthTerm& d, const Pose& pose_table) const {
+  if (d.model.cols() == 0) return 0;
+  const Pose T = T_depth_table_ * pose_table;
+  const Eigen::VectorXd z = (T.linear().row(2) * d.model).transpose().array() + T.translation().z();
+  const Eigen::ArrayXd r = (z - d.depth).array() * d.inv_sigma.array();
+  if (!robust_) return d.log_norm - 0.5 * r.square().sum();
+  double total = 0;
+  const double norm = d.log_norm / static_cast<double>(d.model.cols());  // mean log normaliser
+  for (Eigen::Index k = 0; k < r.size(); ++k)
+    total += log_add(log_inlier_ + norm - 0.5 * r(k) * r(k), log_outlier_depth_);
+  return total;
+}
+
 double Likelihood::object_log_likelihood(std::size_t i, const Pose& pose_table) const {
   const ObjectTerm& o = objects_[i];
-  if (o.model.cols() == 0) {
-    // Gaussian pose prior around the measured pose (see LikelihoodOptions).
-    const Eigen::AngleAxisd err(o.measured.linear().transpose() * pose_table.linear());
-    const double angle2 = err.angle() * err.angle();
-    const double dt2 = (pose_table.translation() - o.measured.translation()).squaredNorm();
-    const double sr = options_.pose_prior_rot_rad, st = options_.pose_prior_trans_m;
-    return log_norm_pose_ - angle2 / (2 * sr * sr) - dt2 / (2 * st * st);
-  }
-  Eigen::Matrix2Xd pixels;
-  project_points(camera_, T_sensor_table_ * pose_table, o.model, pixels);
-  const Eigen::Matrix2Xd d = pixels - o.image;
-  const double sum = inv_2sx2_ * d.row(0).squaredNorm() + inv_2sy2_ * d.row(1).squaredNorm();
-  if (std::isnan(sum)) return -std::numeric_limits<double>::infinity();
-  return static_cast<double>(o.model.cols()) * log_norm_per_point_ - sum;
+  if (o.observations == 0) return pose_prior(o, pose_table);
+  double total = depth_term(o.depth, pose_table);
+  for (const View& v : o.views) total += view_term(v, pose_table);
+  return total;
 }
 
 double Likelihood::log_likelihood(std::span<const Pose> poses_table) const {
@@ -78,10 +193,70 @@ double Likelihood::log_likelihood(std::span<const Pose> poses_table) const {
 
 double Likelihood::rms_reprojection_px(std::size_t i, const Pose& pose_table) const {
   const ObjectTerm& o = objects_[i];
-  if (o.model.cols() == 0) return std::numeric_limits<double>::quiet_NaN();
-  Eigen::Matrix2Xd pixels;
-  project_points(camera_, T_sensor_table_ * pose_table, o.model, pixels);
-  return std::sqrt((pixels - o.image).squaredNorm() / static_cast<double>(o.model.cols()));
+  double sq = 0;
+  Eigen::Index n = 0;
+  for (const View& v : o.views) {
+    const CameraTerm& c = cameras_[v.camera];
+    Eigen::Matrix2Xd pixels;
+    project_points(c.camera, c.T_camera_table * pose_table, v.model, pixels);
+    sq += (pixels - v.image).squaredNorm();
+    n += v.model.cols();
+  }
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+  return std::sqrt(sq / static_cast<double>(n));
+}
+
+Eigen::VectorXd Likelihood::whitened_residuals(std::size_t i, const Pose& pose_table,
+                                               const Eigen::VectorXd* weights) const {
+  const ObjectTerm& o = objects_[i];
+  Eigen::Index size = o.depth.model.cols();
+  for (const View& v : o.views) size += 2 * v.model.cols();
+  Eigen::VectorXd r(size);
+  Eigen::Index at = 0;
+  for (const View& v : o.views) {
+    const CameraTerm& c = cameras_[v.camera];
+    Eigen::Matrix2Xd pixels;
+    project_points(c.camera, c.T_camera_table * pose_table, v.model, pixels);
+    for (Eigen::Index k = 0; k < v.model.cols(); ++k) {
+      r(at++) = (pixels(0, k) - v.image(0, k)) * c.inv_sx;
+      r(at++) = (pixels(1, k) - v.image(1, k)) * c.inv_sy;
+    }
+  }
+  if (o.depth.model.cols() > 0) {
+    const Pose T = T_depth_table_ * pose_table;
+    for (Eigen::Index k = 0; k < o.depth.model.cols(); ++k) {
+      const double z = T.linear().row(2).dot(o.depth.model.col(k)) + T.translation().z();
+      r(at++) = (z - o.depth.depth(k)) * o.depth.inv_sigma(k);
+    }
+  }
+  r.conservativeResize(at);
+  if (weights != nullptr) r.array() *= weights->array().sqrt();
+  return r;
+}
+
+Eigen::VectorXd Likelihood::inlier_weights(std::size_t i, const Pose& pose_table) const {
+  const Eigen::VectorXd r = whitened_residuals(i, pose_table);
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(r.size());
+  if (!robust_) return w;
+  const ObjectTerm& o = objects_[i];
+  Eigen::Index at = 0;
+  for (const View& v : o.views) {
+    const CameraTerm& c = cameras_[v.camera];
+    for (Eigen::Index k = 0; k < v.model.cols(); ++k, at += 2) {
+      const double in =
+          log_inlier_ + c.log_norm_per_point - 0.5 * (r(at) * r(at) + r(at + 1) * r(at + 1));
+      const double p = std::exp(in - log_add(in, c.log_outlier));
+      w(at) = w(at + 1) = std::isfinite(p) ? p : 0.0;
+    }
+  }
+  const double norm =
+      o.depth.model.cols() > 0 ? o.depth.log_norm / static_cast<double>(o.depth.model.cols()) : 0;
+  for (; at < r.size(); ++at) {
+    const double in = log_inlier_ + norm - 0.5 * r(at) * r(at);
+    const double p = std::exp(in - log_add(in, log_outlier_depth_));
+    w(at) = std::isfinite(p) ? p : 0.0;
+  }
+  return w;
 }
 
 }  // namespace ksmc::scene

@@ -1,15 +1,24 @@
 #pragma once
 /// The likelihood p(D|M) of a pose hypothesis (paper, "Calculation of Likelihood"): the model
-/// keypoints of every object are projected with the scene's camera and compared with their matched
-/// image points under a Gaussian with sigma_x, sigma_y (the scene's keypoint_sigma_px, paper:
-/// 1 px), a product over all matched keypoints, computed as a sum of logs (a 200-keypoint
-/// likelihood is about e^-194 even at the true pose).
+/// keypoints of every object are projected with each camera of the rig that sees them and
+/// compared with their matched image points under a Gaussian with sigma_x, sigma_y (the camera's
+/// keypoint_sigma_px, paper: 1 px); each measured depth (RGB-D) is compared with the depth of the
+/// model point along the depth camera's optical axis under a Gaussian of sigma c0 + c2 z^2 (z the
+/// measured depth). A product over all observations, computed as a sum of logs.
 ///
-/// An object without keypoints has no image evidence; a Gaussian pose prior around its measured
-/// pose stands in for its term (LikelihoodOptions documents the sigmas), so the chain can move it
-/// only as far as the knowledge prior pays for.
+/// `robust` replaces each observation's Gaussian by a Gaussian-uniform mixture: with probability
+/// 1 - F the observation is the Gaussian one, with probability F (the outlier fraction) it is
+/// anywhere in the image (density 1 / (width height)) or anywhere in the depth range
+/// (density 1 / depth_outlier_range_m). A wrong SIFT match then costs at most -log F instead of
+/// its squared error (docs/scene-sensors.md).
+///
+/// An object without observations has no image evidence; a Gaussian pose prior around its
+/// estimate stands in for its term (LikelihoodOptions documents the sigmas): a mixture over the
+/// estimate and its hypotheses weighted by their scores, so the chain can move it only as far as
+/// the knowledge prior pays for.
 
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -18,6 +27,13 @@
 
 namespace ksmc::scene {
 
+enum class LikelihoodModel {
+  Gaussian,  ///< the paper's Gaussian sensor model
+  Robust,    ///< Gaussian-uniform mixture per observation
+};
+[[nodiscard]] std::optional<LikelihoodModel> parse_likelihood_model(const std::string& name);
+[[nodiscard]] const char* likelihood_model_name(LikelihoodModel m);
+
 struct LikelihoodOptions {
   /// Pose prior for objects without keypoints: std. dev. of the rotation error (the norm of the
   /// axis-angle vector log(R_measured^T R) is Gaussian per axis with this sigma), radians.
@@ -25,6 +41,15 @@ struct LikelihoodOptions {
   double pose_prior_rot_rad = 0.035;
   /// Same for the translation, per axis, metres. Default 0.004 m (4 mm).
   double pose_prior_trans_m = 0.004;
+  /// Default gaussian: on clean keypoints it is exactly the paper's model, and robust costs
+  /// nothing there either (docs/scene-sensors.md measures both).
+  LikelihoodModel model = LikelihoodModel::Gaussian;
+  /// Robust: the prior probability that an observation is an outlier. Default 0.1
+  /// (docs/scene-sensors.md chose it by measurement).
+  double outlier_fraction = 0.1;
+  /// Robust: the range over which an outlier depth is uniform, metres. Default 10 m (a
+  /// Kinect-class sensor measures 0.5 to 8 m).
+  double depth_outlier_range_m = 10.0;
   /// Returns the name of the first invalid field with a reason, or empty.
   [[nodiscard]] std::string validate() const;
 };
@@ -36,30 +61,71 @@ class Likelihood {
   Likelihood(const Scene& scene, const LikelihoodOptions& options = {});
 
   /// log-likelihood term of object i at `pose_table` (table frame). -inf when a keypoint falls
-  /// behind the camera.
+  /// behind a camera that sees it.
   [[nodiscard]] double object_log_likelihood(std::size_t i, const Pose& pose_table) const;
   /// Sum over all objects.
   [[nodiscard]] double log_likelihood(std::span<const Pose> poses_table) const;
 
-  /// True when object i is scored by keypoints (false: by the pose prior).
-  [[nodiscard]] bool uses_keypoints(std::size_t i) const { return objects_[i].model.cols() > 0; }
+  /// True when object i is scored by observations (false: by the pose prior).
+  [[nodiscard]] bool uses_keypoints(std::size_t i) const { return objects_[i].observations > 0; }
   [[nodiscard]] std::size_t num_objects() const { return objects_.size(); }
-  /// Root-mean-square reprojection error of object i in pixels (NaN without keypoints).
+  /// Root-mean-square reprojection error of object i in pixels over every camera (NaN without
+  /// keypoints).
   [[nodiscard]] double rms_reprojection_px(std::size_t i, const Pose& pose_table) const;
 
+  /// Whitened residuals of object i (each keypoint's dx / sigma_x, dy / sigma_y in every camera
+  /// that sees it, then each depth's dz / sigma), multiplied by sqrt of the observation's inlier
+  /// weight when `weights` is given (same length, from inlier_weights). Empty without
+  /// observations; NaN entries for points behind a camera.
+  [[nodiscard]] Eigen::VectorXd whitened_residuals(std::size_t i, const Pose& pose_table,
+                                                   const Eigen::VectorXd* weights = nullptr) const;
+  /// Per residual of whitened_residuals: the posterior probability that its observation is an
+  /// inlier under the robust model (1 for every residual under the Gaussian model).
+  [[nodiscard]] Eigen::VectorXd inlier_weights(std::size_t i, const Pose& pose_table) const;
+  [[nodiscard]] const LikelihoodOptions& options() const { return options_; }
+
  private:
-  struct ObjectTerm {
-    Eigen::Matrix3Xd model;  ///< model keypoints, object frame
+  struct View {  ///< the points of one object that one camera sees
+    std::size_t camera = 0;
+    Eigen::Matrix3Xd model;  ///< object frame
     Eigen::Matrix2Xd image;  ///< matched pixels
-    Pose measured = Pose::Identity();
   };
-  Camera camera_;
-  Pose T_sensor_table_ = Pose::Identity();
+  struct DepthTerm {
+    Eigen::Matrix3Xd model;
+    Eigen::VectorXd depth;      ///< measured, m
+    Eigen::VectorXd inv_sigma;  ///< 1 / (c0 + c2 z^2) of the measured z
+    double log_norm = 0;        ///< sum of -log(sqrt(2 pi) sigma)
+  };
+  struct Anchor {  ///< a pose of the pose-prior mixture
+    Pose pose = Pose::Identity();
+    double log_weight = 0;
+  };
+  struct ObjectTerm {
+    std::vector<View> views;
+    DepthTerm depth;
+    std::size_t observations = 0;
+    std::vector<Anchor> anchors;  ///< the estimate and its hypotheses
+  };
+  struct CameraTerm {
+    Camera camera;
+    Pose T_camera_table = Pose::Identity();
+    double inv_2sx2 = 0.5, inv_2sy2 = 0.5;
+    double inv_sx = 1, inv_sy = 1;
+    double log_norm_per_point = 0;  ///< -log(2 pi sigma_x sigma_y)
+    double log_outlier = 0;         ///< log(F / (width height))
+  };
+  [[nodiscard]] double pose_prior(const ObjectTerm& o, const Pose& pose_table) const;
+  [[nodiscard]] double view_term(const View& v, const Pose& pose_table) const;
+  [[nodiscard]] double depth_term(const DepthTerm& d, const Pose& pose_table) const;
+
+  std::vector<CameraTerm> cameras_;
+  Pose T_depth_table_ = Pose::Identity();  ///< depth camera frame from the table frame
   LikelihoodOptions options_;
   std::vector<ObjectTerm> objects_;
-  double inv_2sx2_ = 0.5, inv_2sy2_ = 0.5;
-  double log_norm_per_point_ = 0;  ///< -log(2 pi sigma_x sigma_y)
-  double log_norm_pose_ = 0;       ///< normalizer of the 6-d pose prior
+  bool robust_ = false;
+  double log_inlier_ = 0;         ///< log(1 - F)
+  double log_outlier_depth_ = 0;  ///< log(F / depth_outlier_range_m)
+  double log_norm_pose_ = 0;      ///< normalizer of the 6-d pose prior
 };
 
 }  // namespace ksmc::scene

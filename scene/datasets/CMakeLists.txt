@@ -9,6 +9,7 @@ add_library(ksmc_scene_datasets
   eval_report.cpp
   bop_import.cpp
   bop_import_read.cpp
+  bop_import_results.cpp
 )
 add_library(ksmc::scene_datasets ALIAS ksmc_scene_datasets)
 ksmc_target_defaults(ksmc_scene_datasets)

@@ -79,6 +79,8 @@ struct BopImport {
   std::size_t instances = 0;          ///< ground-truth instances of the image
   std::vector<std::string> warnings;  ///< what the user should know (skipped objects, ...)
   std::string table_source;           ///< how the table frame was found, in words
+  /// import_bop_results with ground truth: what the labels are, in words (else empty).
+  std::string labels_summary;
 };
 
 /// Imports one image. Throws SceneError (file and JSON path) on bad input or bad options.

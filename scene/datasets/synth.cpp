@@ -19,7 +19,16 @@ using detail::Layout;
 using detail::LayoutBody;
 
 // Stream numbers of synth_scene (SynthRng::stream).
-enum Stream : std::uint64_t { kLayout = 1, kKeypoints, kPixelNoise, kPoseNoise, kOutliers, kOrder };
+enum Stream : std::uint64_t {
+  kLayout = 1,
+  kKeypoints,
+  kPixelNoise,
+  kPoseNoise,
+  kOutliers,
+  kOrder,
+  kRigNoise,     // other views and depths (issue #13)
+  kRigOutliers,  // their outliers
+};
 
 std::string prob_error(const char* name, double p) {
   if (!(p >= 0.0 && p <= 1.0))
@@ -175,6 +184,11 @@ std::string SynthOptions::validate() const {
   if (!(proposal_rot_rad > 0) || !(proposal_trans_m > 0))
     return "proposal_rot_rad, proposal_trans_m: expected > 0";
   if (max_attempts < 1) return "max_attempts: expected at least 1";
+  if (!(baseline_m > 0 && baseline_m <= 2))
+    return fmt::format("baseline_m: expected 0 < b <= 2 m, got {}", baseline_m);
+  if (!(depth_c0 >= 0 && depth_c0 <= 0.1 && depth_c2 >= 0 && depth_c2 <= 0.1 &&
+        depth_c0 + depth_c2 > 0))
+    return "depth_c0, depth_c2: expected 0..0.1, not both 0";
   if (auto e = evidence.validate(); !e.empty()) return "evidence." + e;
   return {};
 }
@@ -190,6 +204,7 @@ SynthScene synth_scene(const SynthOptions& o, std::uint64_t seed, std::size_t in
     const std::vector<int> order = observed_order(L, order_rng);
     Scene s;
     s.camera = synth_camera(o);
+    add_synth_rig(s, o);
     s.table.T_sensor_table = detail::look_at(L.eye, L.target);
     std::vector<std::size_t> scene_body(L.bodies.size(), 0);
     std::vector<Pose> poses;
@@ -225,6 +240,7 @@ SynthScene synth_scene(const SynthOptions& o, std::uint64_t seed, std::size_t in
       const LayoutBody& b = L.bodies[order[k]];
       s.objects[k].keypoints = visible_keypoints(s, L.eye, Box::from_pose(b.pose, b.half),
                                                  occluders, o.keypoints_per_face, key_rng);
+      add_rig_views(s, Box::from_pose(b.pose, b.half), occluders, s.objects[k].keypoints);
       visible = static_cast<int>(s.objects[k].keypoints.model.size()) >= o.min_keypoints;
     }
     if (!visible) continue;
@@ -257,8 +273,11 @@ SynthScene synth_scene(const SynthOptions& o, std::uint64_t seed, std::size_t in
     SynthRng pixel_rng = SynthRng::stream(seed, index, kPixelNoise);
     SynthRng pose_rng = SynthRng::stream(seed, index, kPoseNoise);
     SynthRng outlier_rng = SynthRng::stream(seed, index, kOutliers);
+    SynthRng rig_rng = SynthRng::stream(seed, index, kRigNoise);
+    SynthRng rig_outlier_rng = SynthRng::stream(seed, index, kRigOutliers);
     for (auto& obj : s.objects) {
       perturb_keypoints(obj.keypoints, s.camera, o, pixel_rng, outlier_rng);
+      perturb_rig_views(obj.keypoints, s, o, rig_rng, rig_outlier_rng);
       obj.pose_table = noisy(obj.pose_table, o, pose_rng);
     }
     out.scene = std::move(s);

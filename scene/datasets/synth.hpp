@@ -30,6 +30,12 @@ class SynthError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The sensor a synthetic scene is observed with (issue #13): one camera; a stereo pair (a right
+/// camera at +baseline along the left camera's x axis, same intrinsics); or an RGB-D camera (a
+/// measured depth for every keypoint, noise c0 + c2 z^2).
+enum class SynthSensor : std::uint8_t { Mono, Stereo, Rgbd };
+[[nodiscard]] const char* synth_sensor_name(SynthSensor s);
+
 struct SynthOptions {
   // --- composition (probabilities per scene unless said otherwise)
   int min_base = 2;                 ///< boxes standing on the table, at least (default 2)
@@ -70,6 +76,18 @@ struct SynthOptions {
   double keypoint_sigma_px = 1.0;   ///< written as camera.keypoint_sigma_px (paper: 1 px)
   double proposal_rot_rad = 0.02;   ///< written as each object's proposal_sigma.rot_rad (0.02)
   double proposal_trans_m = 0.005;  ///< written as proposal_sigma.trans_m (5 mm)
+
+  // --- sensor (issue #13; written as a version-2 scene when not mono)
+  SynthSensor sensor = SynthSensor::Mono;
+  /// Stereo: the right camera sees the model points of the left camera's keypoints that face it,
+  /// are not occluded from it and fall into its image; same pixel noise and outlier fraction,
+  /// drawn from their own streams.
+  double baseline_m = 0.12;
+  /// RGB-D: every keypoint has a measured depth along the camera's axis with N(0, (c0 + c2 z^2)^2)
+  /// noise (Kinect class: c2 = 1.4e-3 per m); with outliers, round(outlier_fraction n) depths
+  /// (their own random choice) are moved by 2..20 cm, like a depth read at a wrong pixel.
+  double depth_c0 = 0.0005;
+  double depth_c2 = 0.0014;
 
   /// Layouts tried per scene before giving up with SynthError (default 1000).
   int max_attempts = 1000;
@@ -141,6 +159,24 @@ Keypoints visible_keypoints(const Scene& scene, const Eigen::Vector3d& eye, cons
 /// depend on the levels: a larger fraction replaces a superset, a larger noise scales the same
 /// draws.
 void perturb_keypoints(Keypoints& keypoints, const Camera& camera, const SynthOptions& options,
+                       SynthRng& noise_rng, SynthRng& outlier_rng);
+
+/// The rig of options.sensor added to a scene whose `camera` is set: stereo gives cameras "left"
+/// and "right", RGB-D camera "rgbd" with its `depth` section; mono leaves the scene as it is.
+void add_synth_rig(Scene& scene, const SynthOptions& options);
+
+/// The observations of the other cameras and of the depth sensor for one object whose
+/// `keypoints` (model, exact camera-0 image) are set: exact projections into every other camera
+/// of the rig (NaN where the point faces away, is occluded by `occluders` from that camera or
+/// leaves its image) and exact depths along the depth camera's axis. `box` is the object's true
+/// box.
+void add_rig_views(const Scene& scene, const Box& box, const std::vector<Box>& occluders,
+                   Keypoints& keypoints);
+
+/// Noise and outliers on the observations add_rig_views made: the other views as
+/// perturb_keypoints does the image (own streams), the depths N(0, sigma(z)^2) and the outliers'
+/// depths moved by 2..20 cm. The draws do not depend on the levels.
+void perturb_rig_views(Keypoints& keypoints, const Scene& scene, const SynthOptions& options,
                        SynthRng& noise_rng, SynthRng& outlier_rng);
 
 }  // namespace ksmc::scene

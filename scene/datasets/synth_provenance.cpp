@@ -58,6 +58,10 @@ std::string synth_provenance_json(const SynthScene& sc, const SynthOptions& opti
   json opts = json::object();
   SynthOptions o = options;
   for_each_option(o, [&](const char* name, auto& v) { opts[name] = v; });
+  opts["sensor"] = synth_sensor_name(options.sensor);
+  opts["baseline_m"] = options.baseline_m;
+  opts["depth_c0"] = options.depth_c0;
+  opts["depth_c2"] = options.depth_c2;
   opts["evidence_higher_rule"] =
       options.evidence.higher_rule == HigherRule::Centre ? "centre" : "centre-above-top";
   json objects = json::array();
@@ -90,6 +94,17 @@ SynthOrigin synth_origin(const std::string& provenance_json) {
     for_each_option(origin.options, [&](const char* name, auto& v) {
       v = opts.at(name).get<std::remove_reference_t<decltype(v)>>();
     });
+    // The sensor options came later: older provenances are mono.
+    const std::string sensor = opts.value("sensor", std::string("mono"));
+    if (sensor == "stereo")
+      origin.options.sensor = SynthSensor::Stereo;
+    else if (sensor == "rgbd")
+      origin.options.sensor = SynthSensor::Rgbd;
+    else if (sensor != "mono")
+      throw SynthError("provenance.options.sensor: unknown sensor '" + sensor + "'");
+    origin.options.baseline_m = opts.value("baseline_m", origin.options.baseline_m);
+    origin.options.depth_c0 = opts.value("depth_c0", origin.options.depth_c0);
+    origin.options.depth_c2 = opts.value("depth_c2", origin.options.depth_c2);
     const std::string rule = opts.at("evidence_higher_rule").get<std::string>();
     origin.options.evidence.higher_rule =
         rule == "centre" ? HigherRule::Centre : HigherRule::CentreAboveTop;
