@@ -410,7 +410,10 @@ Scene parse_scene(const std::string& json_text, const std::string& name) {
     scene.has_camera = false;
   }
   rig.has_camera = scene.has_camera;
-  if (const json* d = JsonReader::optional(root, "depth")) read_depth(r, *d, scene, rig);
+  if (const json* d = JsonReader::optional(root, "depth")) {
+    read_depth(r, *d, scene, rig);
+    rig.has_depth = true;
+  }
   if (const json* e = JsonReader::optional(root, "extra")) {
     v2_only(r, rig, "extra");
     scene.extra_json = e->dump();
