@@ -112,7 +112,7 @@ TEST(LoadScene, ErrorsNameTheJsonPath) {
       "matched one to one");
   EXPECT_EQ(error_of(obj(R"("id": "2", "half_extent": [0.1, 0.1, 0.1])")),
             "s.json: objects[1].half_extent: unknown member (expected one of: id, class, "
-            "half_extents, frame, pose, proposal_sigma, keypoints)");
+            "half_extents, frame, pose, proposal_sigma, keypoints, score, hypotheses, extra)");
   EXPECT_EQ(error_of(obj(R"("id": 2, "half_extents": [0.1, 0.1, 0.1], )" + pose)),
             "s.json: objects[1].id: expected a string, got a number");
   EXPECT_EQ(error_of(obj(R"("id": "2", "half_extents": [0.1, 0.1, 0.1], "frame": "table")")),

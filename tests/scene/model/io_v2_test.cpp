@@ -123,7 +123,7 @@ TEST(SceneV2, VersionOneStaysVersionOne) {
   std::string scored = v1;
   scored.replace(scored.find("\"half_extents\""), 0, "\"score\": 0.5, ");
   EXPECT_EQ(error_of(scored),
-            "v1.json: objects[0].score: a version-2 member in a file that says \"version\": 1 "
+            "s.json: objects[0].score: a version-2 member in a file that says \"version\": 1 "
             "(write 2)");
 }
 
