@@ -2,6 +2,7 @@
 add_library(ksmc_cli STATIC
   common.cpp
   load.cpp
+  dialect_option.cpp
   ground_setup.cpp
   alchemy_flags.cpp
   check_command.cpp

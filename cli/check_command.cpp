@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "cli/commands.hpp"
+#include "cli/dialect_option.hpp"
 #include "cli/load.hpp"
 #include "engine/model/model_text.hpp"
 #include "engine/model/normal_form.hpp"
@@ -26,7 +27,7 @@ struct CheckArgs {
   std::vector<std::string> evidence;
   bool print = false;
   bool cnf = false;
-  std::string dialect = "alchemy";
+  std::string dialect;  ///< empty: detected from the model
   bool closed_domains = false;
   std::string weight_split = "formula";
   WarningFlags warnings;
@@ -126,8 +127,8 @@ int run_check(const CheckArgs& args) {
   LoadRequest request;
   request.model_path = args.model;
   request.evidence_paths = args.evidence;
-  request.parse.dialect =
-      args.dialect == "pracmln" ? grammar::Dialect::Pracmln : grammar::Dialect::Alchemy;
+  request.parse.dialect = resolve_dialect(kCommand, args.dialect, args.model);
+  request.build.dialect = request.parse.dialect;
   request.build.extend_declared_domains = !args.closed_domains;
   auto loaded = load_model(request, sources, diags);
   print_diagnostics(diags, sources, kCommand);
@@ -164,10 +165,7 @@ void add_check_command(CLI::App& app, Runner& run) {
   cmd->add_flag("--print", args->print,
                 "Print the normalized model (fully parenthesized, re-readable by ksmc)");
   cmd->add_flag("--cnf", args->cnf, "Print each formula's clauses in conjunctive normal form");
-  cmd->add_option("--dialect", args->dialect,
-                  "Precedence of ^ and v: alchemy (^ binds tighter) or pracmln (v binds tighter)")
-      ->check(CLI::IsMember({"alchemy", "pracmln"}))
-      ->capture_default_str();
+  add_dialect_option(*cmd, args->dialect);
   cmd->add_flag("--closed-domains", args->closed_domains,
                 "Constants outside a declared domain are errors (default: they extend it)");
   cmd->add_option("--weight-split", args->weight_split,

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/dialect_option.hpp"
 #include "cli/ground_setup.hpp"
 #include "cli/load.hpp"
 #include "engine/ground/dump.hpp"
@@ -31,7 +32,7 @@ struct GroundArgs {
   std::vector<std::string> cw, ow;
   std::uint64_t max_ground = engine::GroundOptions{}.max_ground;
   bool no_unconstrained_query = false;
-  std::string dialect = "alchemy";
+  std::string dialect;  ///< empty: detected from the model
   std::string output;
   double max_seconds = 0;
   WarningFlags warnings;
@@ -98,8 +99,8 @@ int run_ground(const GroundArgs& args) {
   LoadRequest request;
   request.model_path = args.model;
   request.evidence_paths = args.evidence;
-  request.parse.dialect =
-      args.dialect == "pracmln" ? grammar::Dialect::Pracmln : grammar::Dialect::Alchemy;
+  request.parse.dialect = resolve_dialect(kCommand, args.dialect, args.model);
+  request.build.dialect = request.parse.dialect;
   auto loaded = load_model(request, sources, diags);
   if (!loaded) return fail();
   if (interrupt_flag()->load()) return report_interrupted(kCommand, "reading the model");
@@ -181,10 +182,7 @@ void add_ground_command(CLI::App& app, Runner& run) {
       ->capture_default_str();
   cmd->add_flag("--no-unconstrained-query", args->no_unconstrained_query,
                 "Leave out query atoms that are in no ground formula and no block");
-  cmd->add_option("--dialect", args->dialect,
-                  "Precedence of ^ and v: alchemy (^ binds tighter) or pracmln (v binds tighter)")
-      ->check(CLI::IsMember({"alchemy", "pracmln"}))
-      ->capture_default_str();
+  add_dialect_option(*cmd, args->dialect);
   cmd->add_option("-o,--output", args->output, "Write the output to FILE (atomically)");
   add_max_seconds_option(*cmd, args->max_seconds,
                          "past it grounding stops with an error saying how far it got");

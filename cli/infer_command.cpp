@@ -14,6 +14,7 @@
 #include <mutex>
 
 #include "cli/commands.hpp"
+#include "cli/dialect_option.hpp"
 #include "cli/ground_setup.hpp"
 #include "cli/infer_output.hpp"
 #include "cli/load.hpp"
@@ -41,7 +42,7 @@ struct InferArgs {
   std::string output;
   std::string weight_split = "formula";
   std::vector<std::string> cw, ow;
-  std::string dialect = "alchemy";
+  std::string dialect;  ///< empty: detected from the model
   std::uint64_t max_ground = engine::GroundOptions{}.max_ground;
   bool no_unconstrained_query = false;
   WarningFlags warnings;
@@ -147,8 +148,8 @@ int run_infer(const InferArgs& args) {
   LoadRequest request;
   request.model_path = args.model;
   request.evidence_paths = args.evidence;
-  request.parse.dialect =
-      args.dialect == "pracmln" ? grammar::Dialect::Pracmln : grammar::Dialect::Alchemy;
+  request.parse.dialect = resolve_dialect(kCommand, args.dialect, args.model);
+  request.build.dialect = request.parse.dialect;
   auto loaded = load_model(request, sources, diags);
   if (!loaded) return fail();
   if (interrupt_flag()->load()) return report_interrupted(kCommand, "reading the model");
@@ -361,10 +362,7 @@ void add_infer_command(CLI::App& app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--cw", args->cw, "Closed-world predicates (comma-separated)")->delimiter(',');
   cmd->add_option("--ow", args->ow, "Open-world predicates (comma-separated)")->delimiter(',');
-  cmd->add_option("--dialect", args->dialect,
-                  "Precedence of ^ and v: alchemy (^ binds tighter) or pracmln (v binds tighter)")
-      ->check(CLI::IsMember({"alchemy", "pracmln"}))
-      ->capture_default_str();
+  add_dialect_option(*cmd, args->dialect);
   cmd->add_option("--max-ground", args->max_ground,
                   "Stop with an error when a formula would have more candidate groundings")
       ->check(CLI::PositiveNumber)

@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/dialect_option.hpp"
 #include "cli/load.hpp"
 #include "engine/learn/learn.hpp"
 #include "fmt/format.h"
@@ -34,7 +35,7 @@ struct LearnArgs {
   bool exact = false;
   double max_seconds = 0;
   bool verbose = false;
-  std::string dialect = "alchemy";
+  std::string dialect;  ///< empty: detected from the model
   WarningFlags warnings;
 };
 
@@ -57,8 +58,8 @@ int run_learn(const LearnArgs& args) {
   LoadRequest request;
   request.model_path = args.model;
   request.evidence_paths = args.train;
-  request.parse.dialect =
-      args.dialect == "pracmln" ? grammar::Dialect::Pracmln : grammar::Dialect::Alchemy;
+  request.parse.dialect = resolve_dialect("ksmc learn", args.dialect, args.model);
+  request.build.dialect = request.parse.dialect;
   auto loaded = load_model(request, sources, diags);
   if (!loaded) return fail();
   const engine::Model& model = loaded->built.model;
@@ -192,9 +193,7 @@ void add_learn_command(CLI::App& app, Runner& run) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("-v,--verbose", args->verbose,
                 "The objective and the gradient norm at every step (L-BFGS: every evaluation)");
-  cmd->add_option("--dialect", args->dialect, "alchemy (^ binds tighter than v) or pracmln")
-      ->check(CLI::IsMember({"alchemy", "pracmln"}))
-      ->capture_default_str();
+  add_dialect_option(*cmd, args->dialect);
   add_warning_flags(*cmd, args->warnings);
   cmd->callback([&run, args] { run = [args] { return run_learn(*args); }; });
 }

@@ -7,6 +7,8 @@ add_library(ksmc_grammar
   mln_parser.cpp
   db_parser.cpp
   print.cpp
+  dialect.cpp
+  dialect_syntax.cpp
   x3/grammar.cpp
 )
 add_library(ksmc::grammar ALIAS ksmc_grammar)

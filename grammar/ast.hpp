@@ -119,11 +119,21 @@ struct FormulaDecl {
   std::string weight_text;  ///< the weight as written (for messages and printing)
   bool hard = false;        ///< ends with '.'
   bool fixed = false;       ///< Tuffy `@w` (weight fixed during learning)
+  /// RockIt/Tuffy `conf: clause`: the weight of each grounding is the value of this variable
+  /// (a numeric constant); empty otherwise.
+  std::string weight_variable;
+  /// LoMRF definite clause `head :- body`, stored as `body => head` (children 0 and 1); the
+  /// parser adds LoMRF's predicate completion after the file. Ignored by ==.
+  bool definite = false;
+  /// pracmln `#unique{+?a,+?b}` before the formula: `+` variables expanded to distinct values,
+  /// each set once.
+  std::vector<std::string> unique_variables;
   Formula formula;
   SourceLoc loc;
   friend bool operator==(const FormulaDecl& a, const FormulaDecl& b) {
     return a.has_weight == b.has_weight && a.weight == b.weight && a.hard == b.hard &&
-           a.fixed == b.fixed && a.formula == b.formula;
+           a.fixed == b.fixed && a.weight_variable == b.weight_variable &&
+           a.unique_variables == b.unique_variables && a.formula == b.formula;
   }
 };
 

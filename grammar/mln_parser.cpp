@@ -19,6 +19,7 @@
 #include <set>
 #include <sstream>
 
+#include "grammar/dialect_syntax.hpp"
 #include "grammar/parse.hpp"
 #include "grammar/scan.hpp"
 #include "grammar/x3/grammar.hpp"
@@ -39,6 +40,9 @@ struct MlnState {
   std::set<std::string> declared;          // predicate names declared so far
   std::vector<std::string> include_stack;  // canonical paths of the files being read
   ast::MlnFile out;
+  // pracmln `#unique{...}` / `#fixweight`: apply to the next formula.
+  std::vector<std::string> next_unique;
+  bool next_fixed = false;
 };
 
 std::string canonical_name(const fs::path& p) {
@@ -62,12 +66,35 @@ void handle_directive(MlnState& st, std::uint32_t file, const std::string& text,
   std::size_t k = r.begin + 1;
   while (k < r.end && (std::isalnum(static_cast<unsigned char>(text[k])) || text[k] == '_')) ++k;
   std::string word = text.substr(r.begin + 1, k - r.begin - 1);
-  if (word == "unique") {
-    st.diags.error(loc, "pracmln '#unique{...}' constraints are not supported yet");
+  const bool pracmln = st.options.dialect == Dialect::Pracmln;
+  if (word == "unique" && pracmln) {
+    std::size_t open = text.find('{', k), close = text.find('}', k);
+    if (open >= r.end || close >= r.end || close < open) {
+      st.diags.error(loc, "expected '#unique{+?x, +?y}'");
+      return;
+    }
+    std::string item;
+    for (std::size_t i = open + 1; i <= close; ++i) {
+      const char c = text[i];
+      if (c == ',' || c == '}') {
+        if (!item.empty()) st.next_unique.push_back(item);
+        item.clear();
+      } else if (c != ' ' && c != '\t' && c != '+' && c != '?') {
+        item += c;
+      }
+    }
     return;
   }
-  if (word == "fixweight" || word == "fuzzy") {
-    st.diags.error(loc, "pracmln '#" + word + "' is not supported yet");
+  if (word == "fixweight" && pracmln) {
+    st.next_fixed = true;
+    return;
+  }
+  if (word == "unique" || word == "fixweight") {
+    st.diags.error(loc, "pracmln '#" + word + "' needs --dialect pracmln");
+    return;
+  }
+  if (word == "fuzzy") {
+    st.diags.error(loc, "pracmln '#fuzzy' (fuzzy-logic predicates) is not supported yet");
     return;
   }
   if (word != "include") {
@@ -143,6 +170,10 @@ void parse_statement(MlnState& st, const ParseContext& pc, const std::string& te
   s.predicate = {};
   if (detail::parse_formula_decl(pc, first, last, s.formula)) {
     s.formula.loc = pc.loc(first);  // the statement's first token (`@` of a Tuffy weight)
+    s.formula.unique_variables = std::move(st.next_unique);
+    st.next_unique.clear();
+    s.formula.fixed = s.formula.fixed || st.next_fixed;
+    st.next_fixed = false;
     s.kind = ast::Statement::Kind::Formula;
     st.out.statements.push_back(std::move(s));
     return;
@@ -163,6 +194,64 @@ void parse_statement(MlnState& st, const ParseContext& pc, const std::string& te
                                detail::token_at(text, r.begin, r.end) + "'");
 }
 
+/// `conf: clause`, `|x| clause <= n` and `[w] head :- body` (dialect_syntax.hpp): read in their
+/// dialects, an error naming the dialect elsewhere. Throws SyntaxError like parse_statement.
+void parse_dialect_statement(MlnState& st, const ParseContext& pc, const std::string& text,
+                             const detail::DialectShape& shape) {
+  using K = detail::DialectShape::Kind;
+  const Dialect d = st.options.dialect;
+  const char* at = text.data() + shape.at;
+  if (shape.kind == K::WeightVariable && d != Dialect::Rockit && d != Dialect::Tuffy) {
+    throw SyntaxError(at, "weight variables ('" + shape.weight_variable +
+                              ":' weights of RockIt/Tuffy) need --dialect rockit or tuffy");
+  }
+  if (shape.kind == K::Cardinality && d != Dialect::Rockit) {
+    throw SyntaxError(at, "cardinality constraints ('|x| ... <= n', RockIt) need --dialect rockit");
+  }
+  if (shape.kind == K::DefiniteClause && d != Dialect::Lomrf) {
+    throw SyntaxError(at, "definite clauses (':-', LoMRF) need --dialect lomrf");
+  }
+  auto parse_part = [&](StatementRange part, const char* what) {
+    if (part.begin >= part.end) throw SyntaxError(at, std::string("expected ") + what);
+    if (auto e = detail::check_mln_statement(text, part, d)) {
+      throw SyntaxError(text.data() + e->offset, e->message);
+    }
+    ast::FormulaDecl out;
+    const char* first = text.data() + part.begin;
+    if (!detail::parse_formula_decl(pc, first, text.data() + part.end, out)) {
+      throw SyntaxError(first, std::string("expected ") + what + ", found '" +
+                                   detail::token_at(text, part.begin, part.end) + "'");
+    }
+    return out;
+  };
+  ast::Statement s;
+  s.kind = ast::Statement::Kind::Formula;
+  if (shape.kind == K::DefiniteClause) {
+    auto result =
+        detail::definite_clause(parse_part(shape.first, "the head of a definite clause"),
+                                parse_part(shape.second, "the body of a definite clause"));
+    if (!result.decl) {
+      st.diags.error(result.error_loc, result.error);
+      return;
+    }
+    s.formula = std::move(*result.decl);
+  } else {
+    s.formula = parse_part(shape.first, "a clause");
+    if (shape.kind == K::WeightVariable) {
+      if (s.formula.has_weight || s.formula.hard) {
+        throw SyntaxError(at, "a 'conf:' formula takes its weight from '" + shape.weight_variable +
+                                  "': no other weight and no '.'");
+      }
+      s.formula.weight_variable = shape.weight_variable;
+      s.formula.has_weight = true;
+    } else if (auto error = detail::cardinality_formula(shape, s.formula)) {
+      throw SyntaxError(at, *error);
+    }
+  }
+  s.formula.loc = pc.loc(at);
+  st.out.statements.push_back(std::move(s));
+}
+
 void parse_source(MlnState& st, std::uint32_t file, const fs::path& dir, int depth) {
   std::vector<detail::ScanError> scan_errors;
   const std::string text = detail::blank_comments(st.sources.text(file), scan_errors);
@@ -176,13 +265,20 @@ void parse_source(MlnState& st, std::uint32_t file, const fs::path& dir, int dep
       handle_directive(st, file, text, r, dir, depth);
       continue;
     }
-    if (auto e = detail::check_mln_statement(text, r)) {
-      st.diags.error(st.sources.locate(file, e->offset), e->message);
-      continue;
+    const detail::DialectShape shape = detail::find_dialect_shape(text, r);
+    if (shape.kind == detail::DialectShape::Kind::None) {
+      if (auto e = detail::check_mln_statement(text, r, st.options.dialect)) {
+        st.diags.error(st.sources.locate(file, e->offset), e->message);
+        continue;
+      }
     }
     warnings.clear();
     try {
-      parse_statement(st, pc, text, r);
+      if (shape.kind != detail::DialectShape::Kind::None) {
+        parse_dialect_statement(st, pc, text, shape);
+      } else {
+        parse_statement(st, pc, text, r);
+      }
     } catch (const SyntaxError& e) {
       st.diags.error(pc.loc(e.where), e.what());
       continue;
@@ -203,6 +299,8 @@ std::optional<ast::MlnFile> parse_mln_text(const std::string& name, std::string 
   std::uint32_t id = sources.add(name, std::move(text));
   st.include_stack.push_back(canonical_name(fs::path(name)));
   parse_source(st, id, fs::path(name).parent_path(), 0);
+  if (options.dialect == Dialect::Lomrf) detail::complete_definitions(st.out);
+  if (options.dialect == Dialect::Pracmln) detail::apply_prac_grammar(st.out);
   return std::move(st.out);
 }
 

@@ -14,12 +14,14 @@
 
 namespace ksmc::grammar {
 
-/// Precedence of ^ and v differs between tools: Alchemy binds ^ tighter than v; ProbCog and
-/// pracmln bind v tighter than ^. Both: ! > {^,v} > => > <=>.
-enum class Dialect { Alchemy, Pracmln };
+/// The MLN system a file was written for (docs/dialects.md). Precedence of ^ and v differs:
+/// Alchemy (and Tuffy, LoMRF, RockIt) bind ^ tighter than v; ProbCog and pracmln bind v tighter
+/// than ^. All: ! > {^,v} > => > <=>. The dialect also decides what some constructs mean
+/// (Tuffy's world assumption, LoMRF's definite clauses, RockIt's `conf:` weights, ...).
+enum class Dialect { Alchemy, Pracmln, Tuffy, Lomrf, Rockit };
 
 struct ParseOptions {
-  Dialect dialect = Dialect::Alchemy;  ///< operator precedence of ^ and v
+  Dialect dialect = Dialect::Alchemy;  ///< see Dialect
   int max_include_depth = 32;          ///< nesting bound for #include (cycles are errors)
 };
 

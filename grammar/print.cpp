@@ -39,6 +39,14 @@ std::string print_domain(const ast::DomainDecl& d) {
 
 std::string print_weighted(const ast::FormulaDecl& d) {
   std::string out;
+  if (!d.unique_variables.empty()) {
+    out += "#unique{";
+    for (std::size_t i = 0; i < d.unique_variables.size(); ++i) {
+      out += (i == 0 ? "+?" : ", +?") + d.unique_variables[i];
+    }
+    out += "}\n";
+  }
+  if (!d.weight_variable.empty()) out += d.weight_variable + ": ";
   if (d.has_weight) out += (d.fixed ? "@" : "") + print_expr(d.weight) + " ";
   out += print_formula(d.formula);
   if (d.hard) out += ".";
@@ -48,6 +56,10 @@ std::string print_weighted(const ast::FormulaDecl& d) {
 }  // namespace
 
 std::string print_term(const ast::Term& t) {
+  if (t.kind == ast::Term::Kind::Function && (t.name == "++" || t.name == "--") &&
+      t.args.size() == 1) {
+    return print_term(t.args[0]) + t.name;  // LoMRF successor
+  }
   std::string out;
   if (t.plus) out += '+';
   if (t.exist_unique) out += '?';

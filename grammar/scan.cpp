@@ -215,7 +215,8 @@ std::size_t skip_space(std::string_view text, std::size_t pos, std::size_t end) 
   return pos;
 }
 
-std::optional<ScanError> check_mln_statement(std::string_view s, StatementRange r) {
+std::optional<ScanError> check_mln_statement(std::string_view s, StatementRange r,
+                                             Dialect dialect) {
   const std::size_t b = r.begin, e = r.end;
   // Statement-level shapes first: `conf: ...`, `count(...) = n`, `P(F) = p`.
   std::size_t id_end = ident_end(s, b, e);
@@ -225,7 +226,7 @@ std::optional<ScanError> check_mln_statement(std::string_view s, StatementRange 
     if (after < e && s[after] == ':' &&
         (after + 1 >= e || (s[after + 1] != '-' && s[after + 1] != '='))) {
       return ScanError{b, "weight variables ('" + std::string(first) +
-                              ":' weights of RockIt/Tuffy) are not supported yet"};
+                              ":' weights of RockIt/Tuffy) need --dialect rockit or tuffy"};
     }
     if (after < e && s[after] == '(' && (first == "count" || first == "P")) {
       std::size_t depth = 0, k = after;
@@ -274,8 +275,7 @@ std::optional<ScanError> check_mln_statement(std::string_view s, StatementRange 
         return ScanError{i, "weight variables ('$name', ProbCog) are not supported yet"};
       case ':':
         if (i + 1 < e && s[i + 1] == '-') {
-          return ScanError{i,
-                           "definite clauses (':-', LoMRF and Tuffy rules) are not supported yet"};
+          return ScanError{i, "definite clauses (':-', LoMRF) need --dialect lomrf"};
         }
         if (i + 1 < e && s[i + 1] == '=') {
           return ScanError{i, "numeric predicate definitions (':=', RockIt) are not supported yet"};
@@ -285,12 +285,16 @@ std::optional<ScanError> check_mln_statement(std::string_view s, StatementRange 
         return ScanError{i, "arithmetic terms ('[x+1]', RockIt) are not supported yet"};
       case '|':
         return ScanError{i,
-                         "'|' (RockIt cardinality constraints '|x| ... <= n') is not supported "
-                         "yet; write a disjunction with 'v'"};
+                         "'|' (RockIt cardinality constraints '|x| ... <= n', read with "
+                         "--dialect rockit) is not valid here; write a disjunction with 'v'"};
       case '+':
       case '-':
         if (i + 1 < e && s[i + 1] == c) {
-          return ScanError{i, "successor terms ('t++', 't--', LoMRF) are not supported yet"};
+          if (dialect == Dialect::Lomrf) {
+            ++i;
+            continue;
+          }
+          return ScanError{i, "successor terms ('t++', 't--', LoMRF) need --dialect lomrf"};
         }
         continue;
       case '<':

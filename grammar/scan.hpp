@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "grammar/parse.hpp"
+
 namespace ksmc::grammar::detail {
 
 /// A problem found by the scanner: byte offset into the text and a message.
@@ -49,7 +51,9 @@ std::vector<StatementRange> split_db_statements(std::string_view blanked);
 /// and `#unique`, Alchemy internal predicates, ...) and for characters that belong to no
 /// construct. Returns the first problem, located at the offending token. Directives (`#...`)
 /// are handled by the caller and not checked here.
-std::optional<ScanError> check_mln_statement(std::string_view blanked, StatementRange range);
+/// `dialect` allows what that dialect reads (LoMRF: `t++`, `t--`).
+std::optional<ScanError> check_mln_statement(std::string_view blanked, StatementRange range,
+                                             Dialect dialect = Dialect::Alchemy);
 
 /// The same for a `.db` or query statement (only unknown characters and unterminated strings).
 std::optional<ScanError> check_db_statement(std::string_view blanked, StatementRange range);

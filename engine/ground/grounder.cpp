@@ -142,7 +142,9 @@ bool world_assumptions(const Model& model, const Database& db,
       ok = false;
     }
     if (is_query[p] != 0 || ow[p] != 0) continue;
-    if (cw[p] != 0 || info.closed_world_decl || evidence[p] != 0) closed[p] = 1;
+    if (cw[p] != 0 || info.closed_world_decl || (evidence[p] != 0 && !info.open_world_decl)) {
+      closed[p] = 1;
+    }
   }
   return ok;
 }

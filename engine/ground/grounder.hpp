@@ -108,7 +108,8 @@ class Grounder {
 /// a predicate the atoms matching a pattern are query atoms and its other non-evidence atoms are
 /// hidden (open-world, summed out, not reported). Otherwise a predicate is closed-world when
 /// listed in options.closed_world, declared `*pred` (Tuffy), listed in db.declared_closed, or
-/// when any of its atoms appears in the evidence -- unless listed in options.open_world; all
+/// when any of its atoms appears in the evidence (not for a PredicateInfo::open_world_decl
+/// predicate: Tuffy, RockIt) -- unless listed in options.open_world; all
 /// other predicates are open-world and hidden. Evidence atoms (true/false) are fixed even in
 /// query predicates; `?atom` and soft evidence `p atom` make one atom unknown.
 ///

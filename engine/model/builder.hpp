@@ -9,6 +9,7 @@
 #include "engine/model/model.hpp"
 #include "grammar/ast.hpp"
 #include "grammar/diagnostics.hpp"
+#include "grammar/parse.hpp"
 
 namespace ksmc::engine {
 
@@ -18,6 +19,8 @@ struct BuildOptions {
   /// Constants of an explicitly declared domain (`person = {A, B}`) may be extended by formulas
   /// and evidence (Alchemy grows domains); when false, an unknown constant is an error.
   bool extend_declared_domains = true;
+  /// The system the model was written for: what its constructs mean (docs/dialects.md).
+  grammar::Dialect dialect = grammar::Dialect::Alchemy;
 };
 
 struct BuiltModel {

@@ -31,6 +31,12 @@ struct PendingFormula {
   WeightedFormula wf;
   std::vector<std::uint32_t> plus_vars;                ///< variable indices marked `+`
   std::vector<std::vector<std::uint32_t>> star_paths;  ///< child-index paths of `*` atoms
+  /// RockIt/Tuffy `conf:`: the variable whose constant is each grounding's weight (it is
+  /// expanded like a `+` variable, each copy weighted by its constant's value).
+  std::optional<std::uint32_t> weight_var;
+  /// pracmln `#unique{+?a,+?b}`: `+` variables whose copies take distinct values, each set of
+  /// values once (pracmln: itertools.combinations over the domain order).
+  std::vector<std::uint32_t> unique_vars;
 };
 
 class BuildContext {

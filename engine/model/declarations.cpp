@@ -145,6 +145,10 @@ void add_predicate(BuildContext& ctx, const ast::PredicateDecl& decl) {
   PredicateInfo info;
   info.name = decl.name;
   info.closed_world_decl = decl.closed_world;
+  // Tuffy and RockIt: a predicate declared without `*` is open-world even with evidence.
+  const grammar::Dialect d = ctx.options().dialect;
+  info.open_world_decl =
+      !decl.closed_world && (d == grammar::Dialect::Tuffy || d == grammar::Dialect::Rockit);
   info.decl = decl.loc;
   for (const ast::ArgDecl& a : decl.args) {
     info.arg_types.push_back(ctx.type_for(a.type, a.loc.valid() ? a.loc : decl.loc));
@@ -156,6 +160,7 @@ void add_predicate(BuildContext& ctx, const ast::PredicateDecl& decl) {
       // Same signature again: harmless (merged files often repeat declarations); a Tuffy `*`
       // on either copy makes the predicate closed-world.
       old.closed_world_decl = old.closed_world_decl || info.closed_world_decl;
+      old.open_world_decl = old.open_world_decl && info.open_world_decl;
       Diagnostic& d =
           ctx.diags().warning("duplicate-declaration", decl.loc,
                               fmt::format("predicate '{}' is declared twice", decl.name));

@@ -112,7 +112,9 @@ std::optional<Database> build_database(BuildContext& ctx, const ast::Database& d
       // variable, which evidence cannot contain.
       const bool lower_case = !t.quoted && !t.name.empty() &&
                               std::islower(static_cast<unsigned char>(t.name.front())) != 0;
-      if (t.kind == ast::Term::Kind::Variable || lower_case) {
+      // pracmln (--dialect pracmln): lower-case constants, as its PRAC grammar reads them.
+      const bool pracmln = ctx.options().dialect == grammar::Dialect::Pracmln;
+      if (t.kind == ast::Term::Kind::Variable || (lower_case && !pracmln)) {
         ctx.diags().error(t.loc, fmt::format("'{}' in evidence starts with a lower-case letter, "
                                              "so it is a variable; evidence needs constants "
                                              "(upper-case, a digit, or \"quoted\")",

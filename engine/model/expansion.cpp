@@ -1,5 +1,9 @@
 // Alchemy's `*` (all sign combinations of the starred atoms) and `+x` (one formula, with its own
 // weight, per constant of x's type) expansions, done after all evidence has grown the domains.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
 #include "engine/model/builder_internal.hpp"
 #include "fmt/format.h"
 
@@ -52,6 +56,10 @@ void append_expansion(std::string& s, const std::string& part) {
 
 void expand_formula(BuildContext& ctx, PendingFormula&& pending,
                     std::vector<WeightedFormula>& out) {
+  if (pending.weight_var && std::find(pending.plus_vars.begin(), pending.plus_vars.end(),
+                                      *pending.weight_var) == pending.plus_vars.end()) {
+    pending.plus_vars.push_back(*pending.weight_var);
+  }
   if (pending.star_paths.empty() && pending.plus_vars.empty()) {
     out.push_back(std::move(pending.wf));
     return;
@@ -97,20 +105,57 @@ void expand_formula(BuildContext& ctx, PendingFormula&& pending,
       return;
     }
   }
+  // `#unique`: positions (in pending.plus_vars) of the unique variables, in the listed order.
+  std::vector<std::size_t> unique_pos;
+  for (std::uint32_t u : pending.unique_vars) {
+    auto it = std::find(pending.plus_vars.begin(), pending.plus_vars.end(), u);
+    if (it != pending.plus_vars.end()) {
+      unique_pos.push_back(static_cast<std::size_t>(it - pending.plus_vars.begin()));
+    }
+  }
+  const auto admissible = [&](const std::vector<std::size_t>& pos) {
+    // Unique variables of one type take strictly increasing domain positions.
+    for (std::size_t a = 0; a < unique_pos.size(); ++a) {
+      for (std::size_t b = a + 1; b < unique_pos.size(); ++b) {
+        const std::size_t i = unique_pos[a], j = unique_pos[b];
+        if (domains[i] == domains[j] && pos[i] >= pos[j]) return false;
+      }
+    }
+    return true;
+  };
   for (const WeightedFormula& base : signed_copies) {
     std::vector<std::size_t> pos(domains.size(), 0);
     while (true) {
       WeightedFormula copy = base;
       std::vector<std::string> parts;
-      for (std::size_t i = 0; i < domains.size(); ++i) {
+      bool weight_ok = admissible(pos);
+      for (std::size_t i = 0; i < domains.size() && weight_ok; ++i) {
         ConstId c = (*domains[i])[pos[i]];
         std::uint32_t v = pending.plus_vars[i];
         substitute(copy.formula, v, c);
-        parts.push_back(fmt::format("+{}={}", base.variables[v].name, ctx.model.constants.name(c)));
+        const std::string& name = ctx.model.constants.name(c);
+        if (pending.weight_var && v == *pending.weight_var) {
+          // `conf:`: the constant is the weight.
+          char* end = nullptr;
+          const double w = std::strtod(name.c_str(), &end);
+          if (name.empty() || end != name.c_str() + name.size() || !std::isfinite(w)) {
+            ctx.diags().error(pending.wf.loc,
+                              fmt::format("the weight variable '{}' takes the value '{}', which "
+                                          "is not a number",
+                                          base.variables[v].name, name));
+            return;
+          }
+          copy.weight = w;
+          parts.push_back(fmt::format("{}:={}", base.variables[v].name, name));
+          continue;
+        }
+        parts.push_back(fmt::format("+{}={}", base.variables[v].name, name));
       }
-      append_expansion(copy.expansion, fmt::format("{}", fmt::join(parts, ",")));
-      drop_variables(copy, pending.plus_vars);
-      out.push_back(std::move(copy));
+      if (weight_ok) {
+        append_expansion(copy.expansion, fmt::format("{}", fmt::join(parts, ",")));
+        drop_variables(copy, pending.plus_vars);
+        out.push_back(std::move(copy));
+      }
       // Odometer step; done when the first (slowest) position wraps around.
       std::size_t i = domains.size();
       bool done = true;

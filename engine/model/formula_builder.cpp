@@ -198,6 +198,11 @@ class Converter {
   Term term_of(const ast::Term& t, std::optional<TypeId> type) {
     switch (t.kind) {
       case ast::Term::Kind::Function:
+        if (t.name == "++" || t.name == "--") {
+          fail(t.loc, fmt::format("successor term '{}{}' (LoMRF): functions are not supported yet",
+                                  t.args.empty() ? "" : t.args[0].name, t.name));
+          return Term::constant(ctx_.model.constants.intern(t.name));
+        }
         fail(t.loc,
              fmt::format("function term '{}(...)': functions are not supported yet", t.name));
         return Term::constant(ctx_.model.constants.intern(t.name));
@@ -209,9 +214,11 @@ class Converter {
       case ast::Term::Kind::Variable:
         break;
     }
-    if (t.exist_unique) {
-      fail(t.loc,
-           fmt::format("pracmln existential-unique variable '?{}' is not supported yet", t.name));
+    // pracmln's PRAC grammar: `?x` is a variable (grammar/ turns the file's other lower-case
+    // names into constants).
+    if (t.exist_unique && ctx_.options().dialect != grammar::Dialect::Pracmln) {
+      fail(t.loc, fmt::format("pracmln variable '?{}' (PRAC grammar): read with --dialect pracmln",
+                              t.name));
     }
     std::optional<std::uint32_t> id;
     // Innermost binding first; formulas have few variables, so a linear scan is fastest.
@@ -298,7 +305,35 @@ std::optional<PendingFormula> build_formula(BuildContext& ctx, const ast::Formul
   wf.formula = conv.convert(decl.formula);
   conv.finish();
 
+  for (const std::string& name : decl.unique_variables) {
+    std::optional<std::uint32_t> var;
+    for (std::uint32_t v : pending.plus_vars) {
+      if (wf.variables[v].name == name) var = v;
+    }
+    if (!var) {
+      ctx.diags().error(decl.loc, fmt::format("'#unique' names '{}', which is not a '+' variable "
+                                              "of the formula",
+                                              name));
+      return std::nullopt;
+    }
+    pending.unique_vars.push_back(*var);
+  }
   bool weight_ok = true;
+  if (!decl.weight_variable.empty()) {
+    // RockIt/Tuffy `conf: clause`: the weights come from the variable's constants.
+    for (std::uint32_t v = 0; v < wf.variables.size(); ++v) {
+      if (wf.variables[v].name == decl.weight_variable) pending.weight_var = v;
+    }
+    if (!pending.weight_var) {
+      ctx.diags().error(decl.loc, fmt::format("the weight variable '{}' does not occur in the "
+                                              "formula",
+                                              decl.weight_variable));
+      return std::nullopt;
+    }
+    if (conv.failed()) return std::nullopt;
+    wf.text = print_formula(ctx.model, wf);
+    return pending;
+  }
   if (decl.has_weight && !decl.hard) {
     auto w = evaluate_weight(decl.weight, ctx.diags());
     if (!w) {

@@ -45,6 +45,8 @@ struct PredicateInfo {
   std::vector<TypeId> arg_types;
   std::vector<ArgConstraint> arg_constraints;  ///< same length as arg_types
   bool closed_world_decl = false;              ///< Tuffy `*pred(...)`
+  /// Tuffy/RockIt dialect: declared without `*`, so open-world even when it has evidence.
+  bool open_world_decl = false;
   SourceLoc decl;
   [[nodiscard]] std::size_t arity() const { return arg_types.size(); }
   [[nodiscard]] bool has_mutex() const {

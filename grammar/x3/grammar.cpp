@@ -21,7 +21,7 @@ ast::Formula build_chain(const ParseContext& pc, ast::Formula first,
   bool has_and = false, has_or = false;
   for (const ChainStep& s : steps) (s.op == '^' ? has_and : has_or) = true;
   // The loose operator separates groups of operands joined by the tight one.
-  const bool alchemy = pc.dialect == Dialect::Alchemy;
+  const bool alchemy = pc.dialect != Dialect::Pracmln;
   const char loose = alchemy ? 'v' : '^';
   const auto tight_kind = alchemy ? ast::Formula::Kind::And : ast::Formula::Kind::Or;
   const auto loose_kind = alchemy ? ast::Formula::Kind::Or : ast::Formula::Kind::And;

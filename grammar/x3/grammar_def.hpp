@@ -286,6 +286,15 @@ auto const set_term = [](auto& ctx) {
     t.kind = ast::Term::Kind::Variable;
   }
   t.loc = pctx(ctx).loc(at_c<0>(a));
+  if (at_c<4>(a)) {
+    // LoMRF `t++` / `t--`: the function "++"/"--" of t (docs/dialects.md).
+    ast::Term f;
+    f.kind = ast::Term::Kind::Function;
+    f.name = *at_c<4>(a) == '+' ? "++" : "--";
+    f.loc = t.loc;
+    f.args.push_back(std::move(t));
+    t = std::move(f);
+  }
   _val(ctx) = std::move(t);
 };
 /// Alchemy's `p(x, y!)` in a formula (exactly one true grounding per x): recognised, rejected.
@@ -294,7 +303,11 @@ auto const reject_bang = [](auto& ctx) {
                     "'!' after a formula argument (Alchemy's 'p(x, y!)' shorthand) "
                     "is not supported yet; declare the argument with '!' instead");
 };
-auto const term_def = nest[(pos >> x3::matches['+'] >> x3::matches['?'] >> term_body)[set_term] >>
+/// LoMRF `t++` / `t--` after a term: '+' or '-'.
+x3::rule<struct successor_, char> const successor = "'++' or '--'";
+auto const successor_def = x3::char_('+') >> '+' | x3::char_('-') >> '-';
+auto const term_def = nest[(pos >> x3::matches['+'] >> x3::matches['?'] >> term_body >>
+                            -x3::no_skip[successor])[set_term] >>
                            -(pos >> x3::lit('!') >> &(x3::lit(',') | ')'))[reject_bang]];
 
 /// Constants in domains and evidence: identifiers of any case, numbers, quoted strings.
@@ -657,6 +670,7 @@ auto const query_item_def = (pos >> ident >> -args)[set_query_item];
 auto const end_query_def = x3::eoi;
 auto const query_list_def = (query_item >> *(',' > query_item)) > end_query;
 
+BOOST_SPIRIT_DEFINE(successor)
 BOOST_SPIRIT_DEFINE(term_list, const_list, args, andor_op, ident, quoted, number_text, rparen,
                     rbrace, term_body, term, const_core, const_term, atom, equality, negation,
                     variable, quantified, paren, bare_name, unary, chain_step, chain, imp, formula,

@@ -1,0 +1,133 @@
+// Dialect detection and the statement shapes of Tuffy, LoMRF, RockIt and pracmln
+// (grammar/dialect.cpp, grammar/dialect_syntax.cpp; docs/dialects.md).
+
+#include "grammar/dialect.hpp"
+
+#include <gtest/gtest.h>
+
+#include "parse_helpers.hpp"
+
+namespace ksmc::grammar {
+namespace {
+
+using testing::decl_at;
+using testing::formula_at;
+using testing::message_lines;
+using testing::parse_mln;
+
+std::optional<Dialect> detected(const std::string& text) {
+  auto d = detect_dialect(text);
+  if (!d) return std::nullopt;
+  return d->dialect;
+}
+
+TEST(DialectNames, RoundTrip) {
+  for (Dialect d :
+       {Dialect::Alchemy, Dialect::Pracmln, Dialect::Tuffy, Dialect::Lomrf, Dialect::Rockit}) {
+    EXPECT_EQ(dialect_from_name(dialect_name(d)), d);
+  }
+  EXPECT_FALSE(dialect_from_name("prolog"));
+}
+
+TEST(DetectDialect, ByConstruct) {
+  EXPECT_FALSE(detected("Smokes(person)\n1 Smokes(x) => Cancer(x)\n"));
+  EXPECT_EQ(detected("*Friends(person, person)\nSmokes(person)\n"), Dialect::Tuffy);
+  EXPECT_EQ(detected("* prop(Prop)\n|c| !p(c) v q(c) <= 1\n"), Dialect::Rockit);
+  EXPECT_EQ(detected("red(x)\nconf: !redConf(x,conf) v red(x)\n"), Dialect::Rockit);
+  EXPECT_EQ(detected("*p(t, float_)\nq(t)\n"), Dialect::Rockit);
+  EXPECT_EQ(detected("InitiatedAt(f, t) => HoldsAt(f, t++).\n"), Dialect::Lomrf);
+  EXPECT_EQ(detected("2 H(x) :- B(x)\n"), Dialect::Lomrf);
+  EXPECT_EQ(detected("0 shape(?c, +?s) ^ object(?c, +?o)\n"), Dialect::Pracmln);
+  EXPECT_EQ(detected("#unique{+?a,+?b}\n"), Dialect::Pracmln);
+  EXPECT_EQ(detected("logx(0.5) p(x)\n"), Dialect::Pracmln);
+  EXPECT_EQ(detected("P(smokes(x)) = 0.3\n"), Dialect::Pracmln);
+  // Comments and declarations' `?` markers do not count.
+  EXPECT_FALSE(detected("// t++ and :- and *p(x)\np(t, s?)\n"));
+}
+
+TEST(DetectDialect, ReportsTheConstruct) {
+  auto d = detect_dialect("Smokes(person)\n\n*Friends(person, person)\n");
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->offset, 16u);
+  EXPECT_NE(d->construct.find("closed-world"), std::string::npos);
+}
+
+TEST(RockitSyntax, WeightVariable) {
+  auto r =
+      parse_mln("*redConf(x, float_)\nred(x)\nconf: !redConf(x,conf) v red(x)\n", Dialect::Rockit);
+  EXPECT_EQ(r.rendered, "");
+  EXPECT_EQ(decl_at(r).weight_variable, "conf");
+  EXPECT_TRUE(decl_at(r).has_weight);
+  EXPECT_EQ(print_formula(formula_at(r)), "(!redConf(x, conf) v red(x))");
+  auto a = parse_mln("red(x)\nconf: !redConf(x,conf) v red(x)\n");
+  EXPECT_EQ(message_lines(a.rendered),
+            "test.mln:2:1: error: weight variables ('conf:' weights of RockIt/Tuffy) need "
+            "--dialect rockit or tuffy\n");
+}
+
+TEST(RockitSyntax, CardinalityAtMostOne) {
+  auto r = parse_mln("|c2| !class1(c1) v !class2(c2) v cmap(c1, c2) <= 1\n", Dialect::Rockit);
+  EXPECT_EQ(r.rendered, "");
+  EXPECT_TRUE(decl_at(r).hard);
+  EXPECT_EQ(print_formula(formula_at(r)),
+            "(!((class1(c1) ^ class2(c2) ^ cmap(c1, c2)) ^ (class1(c1) ^ class2(c2_2) ^ "
+            "cmap(c1, c2_2))) v (c2 = c2_2))");
+  auto zero = parse_mln("|x| !p(x) v q(x) <= 0\n", Dialect::Rockit);
+  EXPECT_EQ(print_formula(formula_at(zero)), "!(p(x) ^ q(x))");
+  auto two = parse_mln("|x| !p(x) v q(x) <= 2\n", Dialect::Rockit);
+  EXPECT_NE(two.rendered.find("other than '<= 0' and '<= 1' are not supported yet"),
+            std::string::npos);
+}
+
+TEST(LomrfSyntax, DefiniteClausesAndCompletion) {
+  auto r = parse_mln(
+      "H(f, t)\nA(f, t)\nB(f, t)\nC(f, z)\n"
+      "1.5 H(f, t) :- A(f, t) ^ !B(f, t)\n"
+      "H(g, s) :- C(g, z).\n",
+      Dialect::Lomrf);
+  EXPECT_EQ(r.rendered, "");
+  ASSERT_EQ(r.file.statements.size(), 7u);
+  EXPECT_EQ(print_formula(formula_at(r, 0)), "((A(f, t) ^ !B(f, t)) => H(f, t))");
+  EXPECT_FALSE(decl_at(r, 0).hard);
+  EXPECT_EQ(print_expr(decl_at(r, 0).weight), "1.5");
+  EXPECT_EQ(print_formula(formula_at(r, 1)), "((EXIST z (C(g, z))) => H(g, s))");
+  EXPECT_TRUE(decl_at(r, 1).hard);
+  // The completion: one hard formula for the head shape H(#0, #1), in the first head's names.
+  EXPECT_TRUE(decl_at(r, 2).hard);
+  EXPECT_EQ(print_formula(formula_at(r, 2)),
+            "(H(f, t) => ((A(f, t) ^ !B(f, t)) v (EXIST z (C(f, z)))))");
+}
+
+TEST(LomrfSyntax, SuccessorTerms) {
+  auto r = parse_mln("InitiatedAt(f, t) => HoldsAt(f, t++).\n!HoldsAt(f, t--).\n", Dialect::Lomrf);
+  EXPECT_EQ(r.rendered, "");
+  const ast::Term& t = formula_at(r).children[1].args[1];
+  EXPECT_EQ(t.kind, ast::Term::Kind::Function);
+  EXPECT_EQ(t.name, "++");
+  EXPECT_EQ(print_formula(formula_at(r, 1)), "!HoldsAt(f, t--)");
+  auto a = parse_mln("p(t) => p(t++).\n");
+  EXPECT_NE(a.rendered.find("need --dialect lomrf"), std::string::npos);
+  auto bad = parse_mln("H(x) v G(x) :- B(x)\n", Dialect::Lomrf);
+  EXPECT_NE(bad.rendered.find("the head of a definite clause must be one positive atom"),
+            std::string::npos);
+}
+
+TEST(PracmlnSyntax, PracGrammarConstantsUniqueAndFixweight) {
+  auto r = parse_mln(
+      "shape(cluster, shape)\nobject(cluster, object!)\n"
+      "#fixweight\n1 shape(?c, box) ^ object(?c, Fork)\n"
+      "#unique{+?t1,+?t2}\n0 object(?c1, +?t1) ^ object(?c2, +?t2) ^ ?c1 =/= ?c2\n",
+      Dialect::Pracmln);
+  EXPECT_EQ(r.rendered, "");
+  const ast::Formula& f = formula_at(r);
+  EXPECT_EQ(f.children[0].args[1].kind, ast::Term::Kind::Constant);  // box
+  EXPECT_EQ(f.children[0].args[0].kind, ast::Term::Kind::Variable);  // ?c
+  EXPECT_TRUE(decl_at(r).fixed);
+  EXPECT_FALSE(decl_at(r, 1).fixed);
+  EXPECT_EQ(decl_at(r, 1).unique_variables, (std::vector<std::string>{"t1", "t2"}));
+  auto a = parse_mln("#unique{+?t1,+?t2}\n");
+  EXPECT_NE(a.rendered.find("needs --dialect pracmln"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ksmc::grammar
