@@ -96,7 +96,7 @@ void scan_line(std::string_view line, std::size_t base, Found& f) {
       const bool call = after < line.size() && line[after] == '(';
       if (word == "float_") {
         note(f.rockit, Dialect::Rockit, base + i, "the argument type 'float_'");
-      } else if (call && (word == "logx" || word == "domSize")) {
+      } else if (call && word == "domSize") {
         note(f.pracmln, Dialect::Pracmln, base + i, "'" + std::string(word) + "(...)'");
       } else if (call && word == "P" && i == first) {
         std::size_t depth = 0, k = after;
@@ -119,8 +119,6 @@ void scan_line(std::string_view line, std::size_t base, Found& f) {
     }
     if (rest.substr(0, 2) == ":-") {
       note(f.lomrf, Dialect::Lomrf, base + i, "a definite clause ':-'");
-    } else if (rest.substr(0, 3) == "=/=") {
-      note(f.pracmln, Dialect::Pracmln, base + i, "'=/='");
     } else if (c == '$' && i + 1 < line.size() && ident_char(line[i + 1])) {
       note(f.pracmln, Dialect::Pracmln, base + i, "a weight variable '$name'");
     } else if (c == '?' && i + 1 < line.size() &&

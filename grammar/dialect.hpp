@@ -28,8 +28,9 @@ struct DialectEvidence {
 /// (comments ignored), nullopt when nothing points away from Alchemy. Checked in this order:
 /// RockIt (`|x| ... <= n` cardinality, a `float_` argument type), Tuffy (a `*pred(type, ...)`
 /// declaration), RockIt/Tuffy `conf:` weights (RockIt), LoMRF (`t++`, `t--`, `:-`), pracmln
-/// (`#unique`, `#fixweight`, `#fuzzy`, `?x` variables, `=/=`, `logx(`, `P(F) = p`, `domSize(`,
-/// `$name`).
+/// (`#unique`, `#fixweight`, `#fuzzy`, `?x` variables, `P(F) = p`, `domSize(`, `$name`).
+/// `logx(` and `=/=` do not count: ksmc reads them in Alchemy files too, and choosing pracmln
+/// would change the precedence of ^ and v.
 std::optional<DialectEvidence> detect_dialect(std::string_view text);
 
 }  // namespace ksmc::grammar

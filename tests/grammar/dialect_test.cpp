@@ -39,7 +39,7 @@ TEST(DetectDialect, ByConstruct) {
   EXPECT_EQ(detected("2 H(x) :- B(x)\n"), Dialect::Lomrf);
   EXPECT_EQ(detected("0 shape(?c, +?s) ^ object(?c, +?o)\n"), Dialect::Pracmln);
   EXPECT_EQ(detected("#unique{+?a,+?b}\n"), Dialect::Pracmln);
-  EXPECT_EQ(detected("logx(0.5) p(x)\n"), Dialect::Pracmln);
+  EXPECT_FALSE(detected("logx(0.5) p(x) ^ q(x) v r(x)\n"));  // read in Alchemy files too
   EXPECT_EQ(detected("P(smokes(x)) = 0.3\n"), Dialect::Pracmln);
   // Comments and declarations' `?` markers do not count.
   EXPECT_FALSE(detected("// t++ and :- and *p(x)\np(t, s?)\n"));
@@ -71,7 +71,7 @@ TEST(RockitSyntax, CardinalityAtMostOne) {
   EXPECT_TRUE(decl_at(r).hard);
   EXPECT_EQ(print_formula(formula_at(r)),
             "(!((class1(c1) ^ class2(c2) ^ cmap(c1, c2)) ^ (class1(c1) ^ class2(c2_2) ^ "
-            "cmap(c1, c2_2))) v (c2 = c2_2))");
+            "cmap(c1, c2_2))) v c2 = c2_2)");
   auto zero = parse_mln("|x| !p(x) v q(x) <= 0\n", Dialect::Rockit);
   EXPECT_EQ(print_formula(formula_at(zero)), "!(p(x) ^ q(x))");
   auto two = parse_mln("|x| !p(x) v q(x) <= 2\n", Dialect::Rockit);
@@ -90,12 +90,12 @@ TEST(LomrfSyntax, DefiniteClausesAndCompletion) {
   EXPECT_EQ(print_formula(formula_at(r, 0)), "((A(f, t) ^ !B(f, t)) => H(f, t))");
   EXPECT_FALSE(decl_at(r, 0).hard);
   EXPECT_EQ(print_expr(decl_at(r, 0).weight), "1.5");
-  EXPECT_EQ(print_formula(formula_at(r, 1)), "((EXIST z (C(g, z))) => H(g, s))");
+  EXPECT_EQ(print_formula(formula_at(r, 1)), "((EXIST z C(g, z)) => H(g, s))");
   EXPECT_TRUE(decl_at(r, 1).hard);
   // The completion: one hard formula for the head shape H(#0, #1), in the first head's names.
   EXPECT_TRUE(decl_at(r, 2).hard);
   EXPECT_EQ(print_formula(formula_at(r, 2)),
-            "(H(f, t) => ((A(f, t) ^ !B(f, t)) v (EXIST z (C(f, z)))))");
+            "(H(f, t) => ((A(f, t) ^ !B(f, t)) v (EXIST z C(f, z))))");
 }
 
 TEST(LomrfSyntax, SuccessorTerms) {

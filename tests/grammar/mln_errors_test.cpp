@@ -85,28 +85,27 @@ INSTANTIATE_TEST_SUITE_P(
     Constructs, MlnUnsupported,
     ::testing::Values(
         Unsupported{"conf: !p(x) v p(y)",
-                    "test.mln:3:1: error: weight variables ('conf:' weights of RockIt/Tuffy) are "
-                    "not supported yet\n"},
+                    "test.mln:3:1: error: weight variables ('conf:' weights of RockIt/Tuffy) need "
+                    "--dialect rockit or tuffy\n"},
         Unsupported{"|x| q(x,y) <= 1",
-                    "test.mln:3:1: error: '|' (RockIt cardinality constraints '|x| ... <= n') is "
-                    "not supported yet; write a disjunction with 'v'\n"},
+                    "test.mln:3:1: error: cardinality constraints ('|x| ... <= n', RockIt) need "
+                    "--dialect rockit\n"},
         Unsupported{"q(x, t) => q(x, t++).",
-                    "test.mln:3:18: error: successor terms ('t++', 't--', LoMRF) are not "
-                    "supported yet\n"},
+                    "test.mln:3:18: error: successor terms ('t++', 't--', LoMRF) need --dialect "
+                    "lomrf\n"},
         Unsupported{"q(x, t--) => p(x)",
-                    "test.mln:3:7: error: successor terms ('t++', 't--', LoMRF) are not "
-                    "supported yet\n"},
+                    "test.mln:3:7: error: successor terms ('t++', 't--', LoMRF) need --dialect "
+                    "lomrf\n"},
         Unsupported{"2 q(x,t) :- p(x) ^ p(t)",
-                    "test.mln:3:10: error: definite clauses (':-', LoMRF and Tuffy rules) are "
-                    "not supported yet\n"},
+                    "test.mln:3:10: error: definite clauses (':-', LoMRF) need --dialect "
+                    "lomrf\n"},
         Unsupported{"P(p(A)) = 0.4",
                     "test.mln:3:1: error: probability constraints ('P(F) = p', pracmln/ProbCog) "
                     "are not supported yet\n"},
         Unsupported{"#unique{+?a,+?b}",
-                    "test.mln:3:1: error: pracmln '#unique{...}' constraints are not supported "
-                    "yet\n"},
+                    "test.mln:3:1: error: pracmln '#unique' needs --dialect pracmln\n"},
         Unsupported{"#fixweight",
-                    "test.mln:3:1: error: pracmln '#fixweight' is not supported yet\n"},
+                    "test.mln:3:1: error: pracmln '#fixweight' needs --dialect pracmln\n"},
         Unsupported{"(z < x) ^ p(z) => p(x)",
                     "test.mln:3:4: error: Alchemy internal predicates and comparisons ('<', '<=', "
                     "'>', '>=') are not supported yet\n"},
@@ -151,8 +150,7 @@ TEST(MlnErrors, RecoveryReportsEveryError) {
             "test.mln:3:3: error: expected a formula after '^', found ')'\n"
             "test.mln:5:8: error: unknown character '%'\n"
             "test.mln:6:8: error: expected ')' to close '(' opened at 6:3\n"
-            "test.mln:9:8: error: definite clauses (':-', LoMRF and Tuffy rules) are not "
-            "supported yet\n");
+            "test.mln:9:8: error: definite clauses (':-', LoMRF) need --dialect lomrf\n");
   EXPECT_EQ(r.file.statements.size(), 3u);  // p(t), 2 p(x), 5 p(x)
 }
 
