@@ -47,6 +47,10 @@ struct PredicateInfo {
   bool closed_world_decl = false;              ///< Tuffy `*pred(...)`
   /// Tuffy/RockIt dialect: declared without `*`, so open-world even when it has evidence.
   bool open_world_decl = false;
+  /// An Alchemy function `type f(types)`, kept as the closed-world predicate
+  /// f(value, args...) whose true atoms are the `.db` mappings `value = f(args)`; a formula's
+  /// function term f(x) is a fresh variable v with the antecedent f(v, x) (see builder.hpp).
+  bool function = false;
   SourceLoc decl;
   [[nodiscard]] std::size_t arity() const { return arg_types.size(); }
   [[nodiscard]] bool has_mutex() const {

@@ -90,6 +90,9 @@ INSTANTIATE_TEST_SUITE_P(
         Unsupported{"|x| q(x,y) <= 1",
                     "test.mln:3:1: error: cardinality constraints ('|x| ... <= n', RockIt) need "
                     "--dialect rockit\n"},
+        Unsupported{"q(x,y) | p(x)",
+                    "test.mln:3:8: error: '|' is not a connective; write 'v' for a "
+                    "disjunction\n"},
         Unsupported{"q(x, t) => q(x, t++).",
                     "test.mln:3:18: error: successor terms ('t++', 't--', LoMRF) need --dialect "
                     "lomrf\n"},
