@@ -19,6 +19,7 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cli/version.
 add_library(ksmc_cli STATIC
   common.cpp
   load.cpp
+  dialect_option.cpp
   ground_setup.cpp
   alchemy_flags.cpp
   run_app.cpp

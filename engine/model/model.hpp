@@ -45,6 +45,8 @@ struct PredicateInfo {
   std::vector<TypeId> arg_types;
   std::vector<ArgConstraint> arg_constraints;  ///< same length as arg_types
   bool closed_world_decl = false;              ///< Tuffy `*pred(...)`
+  /// Tuffy/RockIt dialect: declared without `*`, so open-world even when it has evidence.
+  bool open_world_decl = false;
   /// An Alchemy function `type f(types)`, kept as the closed-world predicate
   /// f(value, args...) whose true atoms are the `.db` mappings `value = f(args)`; a formula's
   /// function term f(x) is a fresh variable v with the antecedent f(v, x) (see builder.hpp).
