@@ -43,6 +43,8 @@ endfunction()
 add_subdirectory(grammar)
 add_subdirectory(engine)
 add_subdirectory(scene)
+add_subdirectory(format)
+add_subdirectory(lsp)
 add_subdirectory(cli)
 
 if(KSMC_BUILD_TESTS)

@@ -15,10 +15,13 @@ add_library(ksmc_cli STATIC
   scene_synth_command.cpp
   scene_eval_command.cpp
   scene_import_bop_command.cpp
+  fmt_command.cpp
+  lsp_command.cpp
 )
 ksmc_target_defaults(ksmc_cli)
 target_link_libraries(ksmc_cli PUBLIC ksmc::engine ksmc::scene CLI11::CLI11 fmt::fmt
                       nlohmann_json::nlohmann_json)
+target_link_libraries(ksmc_cli PUBLIC ksmc::format ksmc::lsp)
 
 add_executable(ksmc main.cpp)
 ksmc_target_defaults(ksmc)

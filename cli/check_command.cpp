@@ -129,6 +129,7 @@ int run_check(const CheckArgs& args) {
   request.parse.dialect =
       args.dialect == "pracmln" ? grammar::Dialect::Pracmln : grammar::Dialect::Alchemy;
   request.build.extend_declared_domains = !args.closed_domains;
+  request.build.evidence_warnings = true;  // only with evidence (-e)
   auto loaded = load_model(request, sources, diags);
   print_diagnostics(diags, sources, kCommand);
   if (interrupt_flag()->load()) return report_interrupted(kCommand, "reading the model");

@@ -10,6 +10,9 @@ void add_ground_command(CLI::App& app, Runner& run);
 void add_infer_command(CLI::App& app, Runner& run);
 void add_learn_command(CLI::App& app, Runner& run);
 void add_scene_command(CLI::App& app, Runner& run);
+/// `fmt` (cli/fmt_command.cpp) and `lsp` (cli/lsp_command.cpp).
+void add_fmt_command(CLI::App& app, Runner& run);
+void add_lsp_command(CLI::App& app, Runner& run);
 /// `scene analyze` (cli/scene_analyze_command.cpp), registered by add_scene_command on its
 /// `scene` subcommand.
 void add_scene_analyze_command(CLI::App& scene, Runner& run);

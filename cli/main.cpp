@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
   add_infer_command(app, run);
   add_learn_command(app, run);
   add_scene_command(app, run);
+  add_fmt_command(app, run);
+  add_lsp_command(app, run);
 
   std::vector<std::string> args(argv + 1, argv + argc);
   args = normalize_arguments(std::move(args));

@@ -35,3 +35,21 @@ ksmc_target_defaults(scene_json_fuzz)
 target_link_libraries(scene_json_fuzz PRIVATE ksmc::scene)
 target_compile_options(scene_json_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})
 target_link_options(scene_json_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})
+
+# The language server: message framing, JSON-RPC handling and every feature on what it reads.
+foreach(lib ksmc_lsp ksmc_format)
+  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer)
+endforeach()
+add_executable(lsp_server_fuzz lsp_server_fuzz.cpp)
+ksmc_target_defaults(lsp_server_fuzz)
+target_link_libraries(lsp_server_fuzz PRIVATE ksmc::lsp)
+target_compile_options(lsp_server_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})
+target_link_options(lsp_server_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})
+
+# The formatter: meaning kept and idempotent on every input that parses.
+add_executable(fmt_fuzz fmt_fuzz.cpp)
+ksmc_target_defaults(fmt_fuzz)
+target_link_libraries(fmt_fuzz PRIVATE ksmc::format)
+target_compile_options(fmt_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})
+target_link_options(fmt_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})

@@ -55,6 +55,46 @@ bool is_quantifier_word(const std::string& s) {
 
 void parse_source(MlnState& st, std::uint32_t file, const fs::path& dir, int depth);
 
+/// A weight whose '(' is not closed before the formula starts (`(1/3 smokes(x)`,
+/// `log(0.5 p(x)`): the offset of the formula's first byte and of the innermost open '('.
+std::optional<std::pair<std::size_t, std::size_t>> unclosed_weight_paren(const std::string& text,
+                                                                         StatementRange r) {
+  auto digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
+  auto alpha = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0; };
+  std::size_t i = r.begin;
+  if (i < r.end && text[i] == '@') i = detail::skip_space(text, i + 1, r.end);
+  std::size_t k = i;
+  while (k < r.end && alpha(text[k])) ++k;
+  const std::string fn = text.substr(i, k - i);
+  if (!fn.empty() && fn != "log" && fn != "exp" && fn != "logx") return std::nullopt;
+  k = detail::skip_space(text, k, r.end);
+  if (k >= r.end || text[k] != '(') return std::nullopt;
+  std::vector<std::size_t> open;
+  bool number = false;
+  for (std::size_t j = k; j < r.end; ++j) {
+    const char c = text[j];
+    if (c == '(') {
+      open.push_back(j);
+    } else if (c == ')') {
+      if (open.size() <= 1) return std::nullopt;  // the weight's parentheses are closed
+      open.pop_back();
+    } else if (digit(c)) {
+      number = true;
+    } else if ((c == 'e' || c == 'E') && j > k && digit(text[j - 1]) && j + 1 < r.end &&
+               (digit(text[j + 1]) || text[j + 1] == '-' || text[j + 1] == '+')) {
+      continue;  // exponent
+    } else if (std::string_view(" \t.+-*/").find(c) != std::string_view::npos) {
+      continue;
+    } else if (alpha(c) || c == '!' || c == '"') {
+      if (!number) return std::nullopt;
+      return std::make_pair(j, open.back());
+    } else {
+      return std::nullopt;
+    }
+  }
+  return std::nullopt;
+}
+
 /// `#include "file"` and the pracmln/Alchemy directives we recognise but do not support.
 void handle_directive(MlnState& st, std::uint32_t file, const std::string& text, StatementRange r,
                       const fs::path& dir, int depth) {
@@ -141,12 +181,29 @@ void parse_statement(MlnState& st, const ParseContext& pc, const std::string& te
     return;
   }
   s.predicate = {};
-  if (detail::parse_formula_decl(pc, first, last, s.formula)) {
+  auto check_weight_paren = [&] {
+    if (auto p = unclosed_weight_paren(text, r)) {
+      const SourceLoc open = pc.loc(text.data() + p->second);
+      throw SyntaxError(text.data() + p->first,
+                        "expected ')' to close '(' of the weight opened at " +
+                            std::to_string(open.line) + ":" + std::to_string(open.col) +
+                            ", found '" + detail::token_at(text, p->first, r.end) + "'");
+    }
+  };
+  bool is_formula = false;
+  try {
+    is_formula = detail::parse_formula_decl(pc, first, last, s.formula);
+  } catch (const SyntaxError&) {
+    check_weight_paren();
+    throw;
+  }
+  if (is_formula) {
     s.formula.loc = pc.loc(first);  // the statement's first token (`@` of a Tuffy weight)
     s.kind = ast::Statement::Kind::Formula;
     st.out.statements.push_back(std::move(s));
     return;
   }
+  check_weight_paren();
   const char* after_weight = nullptr;
   if (detail::parse_weight_prefix(pc, first, last, after_weight) && after_weight > first) {
     std::string w = std::string(first, after_weight);

@@ -301,6 +301,9 @@ std::optional<ScanError> check_mln_statement(std::string_view s, StatementRange 
         return ScanError{i, internal};
       case '>':
         if (i > b && s[i - 1] == '=') continue;
+        if (i >= b + 2 && s[i - 1] == '>' && s[i - 2] == '=') {
+          return ScanError{i - 2, "'=>>' is not an operator; write '=>' for an implication"};
+        }
         return ScanError{i, internal};
       case '=':
         if (i + 1 < e && s[i + 1] == '=') return ScanError{i, internal};

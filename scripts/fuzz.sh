@@ -13,7 +13,7 @@ shift || true
 
 CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DKSMC_BUILD_FUZZ=ON -DKSMC_BUILD_TESTS=OFF \
   -DKSMC_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-all_targets=(mln_parser_fuzz db_parser_fuzz model_check_fuzz scene_json_fuzz)
+all_targets=(mln_parser_fuzz db_parser_fuzz model_check_fuzz scene_json_fuzz lsp_server_fuzz fmt_fuzz)
 targets=("${@:-${all_targets[@]}}")
 ninja -C "$build" -j2 "${targets[@]}"
 
@@ -42,6 +42,17 @@ find "$shared/corpus" "$root/examples" "$root/rules" "$root/tests" -name '*.mln'
 mkdir -p "$build/fuzz-corpus/scene"
 find "$root/examples" "$root/tests" "$root/fuzz/seeds/scene" -name '*.scene.json' -size -64k 2>/dev/null |
   while read -r f; do cp "$f" "$build/fuzz-corpus/scene/$(md5sum "$f" | cut -c1-16).json"; done
+# lsp_server_fuzz reads what a client writes: the golden exchanges of tests/lsp, framed.
+mkdir -p "$build/fuzz-corpus/lsp"
+for f in "$root"/tests/lsp/*/requests.jsonl; do
+  python3 -c 'import json,sys
+out=b""
+for l in open(sys.argv[1], encoding="utf-8"):
+    if l.strip() and not l.startswith("#") and not l.startswith("RAW ") and "$delete" not in l:
+        b=l.strip().replace("${URI}","file:///tmp/x").replace("${DIR}","/tmp/x").encode()
+        out+=b"Content-Length: %d\r\n\r\n" % len(b) + b
+sys.stdout.buffer.write(out)' "$f" >"$build/fuzz-corpus/lsp/$(basename "$(dirname "$f")")"
+done
 mkdir -p "$build/findings"
 
 status=0
@@ -50,6 +61,7 @@ for target in "${targets[@]}"; do
     db_parser_fuzz) dir=db ;;
     model_check_fuzz) dir=model ;;
     scene_json_fuzz) dir=scene ;;
+    lsp_server_fuzz) dir=lsp ;;
     *) dir=mln ;;
   esac
   log=$build/findings/$target.log

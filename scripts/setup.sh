@@ -19,6 +19,7 @@ packages=(
   clang clang-format clang-tidy libclang-rt-dev  # fuzzers, formatting, lint
   python3                # golden-test runner
   ccache                 # compiler cache (build.sh uses it when present)
+  neovim                 # a real LSP client for the ksmc lsp test (tests/lsp/nvim_test.lua)
 )
 
 missing=()

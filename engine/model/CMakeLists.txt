@@ -8,6 +8,7 @@ add_library(ksmc_model
   evidence_builder.cpp
   weight_expr.cpp
   model_text.cpp
+  evidence_warnings.cpp
 )
 ksmc_target_defaults(ksmc_model)
 target_link_libraries(ksmc_model PUBLIC ksmc::grammar PRIVATE fmt::fmt)
