@@ -11,6 +11,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/load.hpp"
+#include "engine/model/evidence_warnings.hpp"
 #include "engine/model/model_text.hpp"
 #include "engine/model/normal_form.hpp"
 #include "fmt/format.h"
@@ -129,8 +130,8 @@ int run_check(const CheckArgs& args) {
   request.parse.dialect =
       args.dialect == "pracmln" ? grammar::Dialect::Pracmln : grammar::Dialect::Alchemy;
   request.build.extend_declared_domains = !args.closed_domains;
-  request.build.evidence_warnings = true;  // only with evidence (-e)
   auto loaded = load_model(request, sources, diags);
+  if (loaded) engine::evidence_warnings(loaded->mln, loaded->built, {}, diags);
   print_diagnostics(diags, sources, kCommand);
   if (interrupt_flag()->load()) return report_interrupted(kCommand, "reading the model");
   if (!loaded || diags.has_errors()) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/model/builder.hpp"
+#include "engine/model/evidence_warnings.hpp"
 #include "engine/model/model_text.hpp"
 #include "engine/model/normal_form.hpp"
 #include "grammar/scan.hpp"
@@ -322,9 +323,9 @@ Analysis analyze(const AnalysisRequest& request) {
   if (!diags.has_errors() && model_ok && mln) {
     std::vector<ast::DbFile> evidence;
     if (db) evidence.push_back(*db);
-    engine::BuildOptions build;
-    build.evidence_warnings = true;  // with a .db: undetermined-predicate and friends
-    built = engine::build_model(*mln, evidence, diags, build);
+    built = engine::build_model(*mln, evidence, diags);
+    // With a .db: undetermined-predicate and implication-not-definition.
+    if (built) engine::evidence_warnings(*mln, *built, {}, diags);
   }
   a.model_built = built.has_value();
   Indexer ix{a.sources, Offsets(a.sources), a.occurrences};

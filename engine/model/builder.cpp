@@ -3,7 +3,6 @@
 #include "engine/model/builder.hpp"
 
 #include "engine/model/builder_internal.hpp"
-#include "engine/model/evidence_warnings.hpp"
 #include "fmt/format.h"
 
 namespace ksmc::engine {
@@ -63,9 +62,6 @@ std::optional<BuiltModel> build_model(const ast::MlnFile& mln,
   }
 
   if (diags.error_count() > errors_before) return std::nullopt;
-  if (options.evidence_warnings) {
-    detail::evidence_warnings(mln, ctx.model, out.databases, options, diags);
-  }
   ctx.model.formulas.reserve(pending.size());
   for (detail::PendingFormula& f : pending) {
     detail::expand_formula(ctx, std::move(f), ctx.model.formulas);

@@ -4,7 +4,6 @@
 
 #include <optional>
 #include <span>
-#include <string>
 #include <vector>
 
 #include "engine/model/model.hpp"
@@ -19,11 +18,6 @@ struct BuildOptions {
   /// Constants of an explicitly declared domain (`person = {A, B}`) may be extended by formulas
   /// and evidence (Alchemy grows domains); when false, an unknown constant is an error.
   bool extend_declared_domains = true;
-  /// Run the warnings that need evidence (engine/model/evidence_warnings.hpp) when evidence is
-  /// given: `undetermined-predicate` and `implication-not-definition`.
-  bool evidence_warnings = false;
-  /// Predicates that will be queried (they are computed, so those warnings skip them).
-  std::vector<std::string> queries;
 };
 
 struct BuiltModel {

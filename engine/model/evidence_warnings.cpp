@@ -6,7 +6,7 @@
 
 #include "fmt/format.h"
 
-namespace ksmc::engine::detail {
+namespace ksmc::engine {
 
 namespace {
 
@@ -48,16 +48,17 @@ const ast::Formula* implied_atom(const ast::Formula& formula) {
 
 }  // namespace
 
-void evidence_warnings(const ast::MlnFile& mln, const Model& model,
-                       const std::vector<Database>& databases, const BuildOptions& options,
-                       grammar::Diagnostics& diags) {
+void evidence_warnings(const ast::MlnFile& mln, const BuiltModel& built,
+                       const std::vector<std::string>& query_names, grammar::Diagnostics& diags) {
+  const Model& model = built.model;
+  const std::vector<Database>& databases = built.databases;
   if (databases.empty()) return;
   std::set<std::string> with_evidence;
   for (const Database& db : databases) {
     for (const EvidenceAtom& a : db.atoms) with_evidence.insert(model.predicate(a.pred).name);
     for (PredId p : db.declared_closed) with_evidence.insert(model.predicate(p).name);
   }
-  const std::set<std::string> queries(options.queries.begin(), options.queries.end());
+  const std::set<std::string> queries(query_names.begin(), query_names.end());
   std::set<std::string> used;
   std::map<std::string, int> concluded;  // predicate -> number of formulas concluding it
   for (const ast::Statement& s : mln.statements) {
@@ -87,4 +88,4 @@ void evidence_warnings(const ast::MlnFile& mln, const Model& model,
   }
 }
 
-}  // namespace ksmc::engine::detail
+}  // namespace ksmc::engine

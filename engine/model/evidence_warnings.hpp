@@ -1,6 +1,6 @@
 #pragma once
-/// Warnings that need the evidence to mean something (build_model runs them when
-/// BuildOptions::evidence_warnings is set and evidence was given):
+/// Warnings that need the evidence to mean something (`ksmc check -e` and the language server
+/// run them after build_model; nothing is reported without evidence):
 ///  - `undetermined-predicate`: a predicate used in formulas that no evidence mentions, that is
 ///    the conclusion of no formula and not a query: nothing makes its atoms true or false (e.g. a
 ///    scene predicate the backend does not compute);
@@ -10,14 +10,15 @@
 /// A formula's conclusions are the atoms right of `=>`, both sides of `<=>`, and every atom of a
 /// formula that is no implication or equivalence (a clause concludes each of its literals).
 
+#include <string>
 #include <vector>
 
 #include "engine/model/builder.hpp"
 
-namespace ksmc::engine::detail {
+namespace ksmc::engine {
 
-void evidence_warnings(const grammar::ast::MlnFile& mln, const Model& model,
-                       const std::vector<Database>& databases, const BuildOptions& options,
-                       grammar::Diagnostics& diags);
+/// `queries`: predicates that will be queried (they are computed, so both warnings skip them).
+void evidence_warnings(const grammar::ast::MlnFile& mln, const BuiltModel& built,
+                       const std::vector<std::string>& queries, grammar::Diagnostics& diags);
 
-}  // namespace ksmc::engine::detail
+}  // namespace ksmc::engine
