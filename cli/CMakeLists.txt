@@ -28,6 +28,8 @@ add_library(ksmc_cli STATIC
   infer_command.cpp
   infer_output.cpp
   learn_command.cpp
+  fmt_command.cpp
+  lsp_command.cpp
 )
 ksmc_target_defaults(ksmc_cli)
 set_source_files_properties(run_app.cpp PROPERTIES
@@ -36,6 +38,7 @@ set_source_files_properties(run_app.cpp PROPERTIES
 # scene commands' files, so that one compiled object serves both (ccache).
 target_link_libraries(ksmc_cli PUBLIC ksmc::engine CLI11::CLI11 fmt::fmt
                       nlohmann_json::nlohmann_json Eigen3::Eigen)
+target_link_libraries(ksmc_cli PUBLIC ksmc::format ksmc::lsp)
 
 # The scene commands.
 add_library(ksmc_cli_scene STATIC

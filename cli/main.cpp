@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   add_ground_command(app, run);
   add_infer_command(app, run);
   add_learn_command(app, run);
+  add_fmt_command(app, run);
+  add_lsp_command(app, run);
   add_scene_dispatch(app, run, argc, argv);
   return run_app(app, run, argc, argv);
 }

@@ -20,6 +20,7 @@ packages=(
   liblbfgspp-dev         # L-BFGS for weight learning
   graphviz libgraphviz-dev   # scene-graph pictures
   ccache                 # compiler cache (build.sh uses it when present)
+  neovim                 # a real LSP client for the ksmc lsp test (tests/lsp/nvim_test.lua)
 )
 if [ "${1:-}" = "--test" ]; then
   packages+=(
