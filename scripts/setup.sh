@@ -19,6 +19,7 @@ packages=(
   clang clang-format clang-tidy libclang-rt-dev  # fuzzers, formatting, lint
   python3                # golden-test runner
   ccache                 # compiler cache (build.sh uses it when present)
+  libglpk-dev            # exact MAP (integer programming)
 )
 
 missing=()

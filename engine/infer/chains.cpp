@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <barrier>
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <mutex>
 #include <thread>
 
 #include "engine/infer/rng.hpp"
@@ -14,19 +14,31 @@
 namespace ksmc::engine::infer_detail {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
 // Batch means with a fixed number of batch slots: when all kMaxBatches are full, neighbours are
 // merged and the batch size doubles, so a chain of unknown length keeps 20-40 batches.
 constexpr std::uint32_t kMaxBatches = 40;
-constexpr std::uint32_t kCheckEvery = 4;  // automatic stop: look at the errors every 4 batches
+// Automatic stop: after min_samples, the criteria are checked again every 1/8 more samples (at
+// least kMinCheckStep), so a run draws at most about 1/8 more than it needed.
+constexpr std::uint64_t kMinCheckStep = 100;
+constexpr double kRoundSeconds = 0.02;     // chains meet about this often (progress, stop)
+constexpr double kProgressSeconds = 0.25;  // progress calls at most this often
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 struct ChainRecord {
+  std::unique_ptr<Chain> chain;
   // Per tracked position: sums of (value - shift) and its square, shift = the first kept value
   // (values near 1 - 1e-8 would lose their variance to cancellation in plain sums of squares).
   std::vector<double> shift, sum, sumsq;
   std::vector<double> batch;  // kMaxBatches x diagnosed: sums over each batch
-  std::uint32_t full = 0;     // completed batches
+  std::vector<double> diag_values;
+  std::uint32_t full = 0;  // completed batches
   std::uint64_t batch_size = 1, in_batch = 0;
-  std::uint64_t kept = 0;
+  std::uint64_t steps = 0, kept = 0;
   bool stopped = false;
   std::exception_ptr error;
 
@@ -69,16 +81,6 @@ struct ChainRecord {
     }
     return s / (full - 1);
   }
-
-  // True when every diagnosed position's standard error (batch means) is at most `limit`.
-  [[nodiscard]] bool errors_below(double limit, std::size_t d) const {
-    if (full < kMaxBatches / 2) return false;
-    const double var_limit = limit * limit * full;
-    for (std::size_t j = 0; j < d; ++j) {
-      if (batch_variance(j, d) > var_limit) return false;
-    }
-    return true;
-  }
 };
 
 double variance(std::span<const double> x) {
@@ -91,172 +93,70 @@ double variance(std::span<const double> x) {
   return s / static_cast<double>(x.size() - 1);
 }
 
-}  // namespace
+// The convergence figures of the diagnosed atoms over the chains so far.
+struct Figures {
+  std::vector<AtomDiagnostics> atoms;
+  double rhat = std::numeric_limits<double>::quiet_NaN();
+  double min_ess = std::numeric_limits<double>::quiet_NaN();
+  double max_se = std::numeric_limits<double>::quiet_NaN();
+  bool converged = true;
+  /// The automatic stop: every criterion that can be computed holds (with one chain, R-hat
+  /// cannot, so one chain stops on ESS and standard error but is never `converged`).
+  bool can_stop = true;
+};
 
-SamplingOutcome run_chains(const SamplerOptions& options, std::size_t num_atoms,
-                           std::span<const std::uint32_t> tracked,
-                           std::span<const std::uint32_t> diagnosed, const ChainFactory& factory) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  const std::uint32_t nchains = options.chains;
-  const std::uint32_t nthreads = std::max(1u, std::min(options.threads, nchains));
-  const bool automatic = options.samples == 0;
-  const std::uint64_t max_kept = automatic ? options.max_samples : options.samples;
-  const std::uint64_t min_kept = automatic ? options.min_samples : options.samples;
-  const std::uint64_t steps_per_chain = static_cast<std::uint64_t>(options.burn_in) + max_kept;
-  // Per chain: the pooled estimate of K chains has about 1/sqrt(K) of each chain's error.
-  const double chain_limit = options.target_error * std::sqrt(static_cast<double>(nchains));
-
-  // Positions of the diagnosed atoms among the tracked ones.
-  std::vector<std::uint32_t> pos_of(num_atoms, kNone);
-  for (std::size_t i = 0; i < tracked.size(); ++i)
-    pos_of[tracked[i]] = static_cast<std::uint32_t>(i);
-  std::vector<std::uint32_t> diag_pos;
-  for (std::uint32_t a : diagnosed) {
-    if (pos_of[a] != kNone) diag_pos.push_back(pos_of[a]);
-  }
+Figures diagnose(const std::vector<ChainRecord>& records, std::span<const std::uint32_t> diag_pos,
+                 std::span<const std::uint32_t> diag_atoms, const SamplerOptions& options) {
+  Figures fig;
   const std::size_t nd = diag_pos.size();
-
-  std::vector<ChainRecord> records(nchains);
-  std::atomic<bool> stop_time{false};
-  std::atomic<std::uint64_t> done{0};
-  std::mutex progress_mutex;
-  // Progress counts toward the fixed length, or toward min_samples for the automatic stop.
-  const std::uint64_t total_steps = (options.burn_in + min_kept) * nchains;
-  const std::uint64_t progress_every = std::max<std::uint64_t>(1, total_steps / 200);
-
-  auto run_one = [&](std::uint32_t k) {
-    ChainRecord& rec = records[k];
-    rec.shift.assign(tracked.size(), 0.0);
-    rec.sum.assign(tracked.size(), 0.0);
-    rec.sumsq.assign(tracked.size(), 0.0);
-    rec.batch.assign(static_cast<std::size_t>(kMaxBatches) * nd, 0.0);
-    rec.batch_size = std::max<std::uint64_t>(1, min_kept / kMaxBatches);
-    std::vector<double> diag_values(nd);
-    try {
-      std::unique_ptr<Chain> chain = factory(k, derive_seed(options.seed, k));
-      for (std::uint64_t s = 0; s < steps_per_chain; ++s) {
-        if ((options.cancel != nullptr && options.cancel->load()) || stop_time.load()) {
-          rec.stopped = true;
-          break;
-        }
-        if (options.max_seconds > 0 &&
-            std::chrono::duration<double>(Clock::now() - t0).count() > options.max_seconds) {
-          stop_time.store(true);
-          rec.stopped = true;
-          break;
-        }
-        chain->step();
-        if (s >= options.burn_in) {
-          auto cur = chain->current();
-          if (rec.kept == 0) {
-            for (std::size_t i = 0; i < tracked.size(); ++i) rec.shift[i] = cur[tracked[i]];
-          }
-          for (std::size_t i = 0; i < tracked.size(); ++i) {
-            const double v = cur[tracked[i]] - rec.shift[i];
-            rec.sum[i] += v;
-            rec.sumsq[i] += v * v;
-          }
-          for (std::size_t j = 0; j < nd; ++j) diag_values[j] = cur[tracked[diag_pos[j]]];
-          const std::uint32_t full_before = rec.full;
-          rec.add_to_batch(diag_values);
-          ++rec.kept;
-          if (automatic && rec.kept >= min_kept && rec.full != full_before &&
-              rec.full % kCheckEvery == 0 && rec.errors_below(chain_limit, nd)) {
-            break;
-          }
-        }
-        std::uint64_t d = done.fetch_add(1) + 1;
-        if (options.progress && d % progress_every == 0) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          const double f = static_cast<double>(d) / static_cast<double>(total_steps);
-          options.progress(automatic ? std::min(0.99, f) : f);
-        }
-      }
-    } catch (...) {
-      rec.error = std::current_exception();
-    }
-  };
-
-  if (nthreads == 1) {
-    for (std::uint32_t k = 0; k < nchains; ++k) run_one(k);
-  } else {
-    std::atomic<std::uint32_t> next{0};
-    std::vector<std::thread> pool;
-    for (std::uint32_t t = 0; t < nthreads; ++t) {
-      pool.emplace_back([&] {
-        for (std::uint32_t k = next.fetch_add(1); k < nchains; k = next.fetch_add(1)) run_one(k);
-      });
-    }
-    for (auto& th : pool) th.join();
-  }
+  const auto nchains = static_cast<std::uint32_t>(records.size());
+  std::uint64_t nmin = records[0].kept, total_kept = 0;
   for (const ChainRecord& rec : records) {
-    if (rec.error) std::rethrow_exception(rec.error);
+    nmin = std::min(nmin, rec.kept);
+    total_kept += rec.kept;
   }
-
-  SamplingOutcome out;
-  out.chains = nchains;
-  out.mean.assign(num_atoms, 0.0);
-  for (const ChainRecord& rec : records) {
-    out.samples += rec.kept;
-    out.stopped_early = out.stopped_early || rec.stopped;
+  if (nd == 0) return fig;
+  if (total_kept < 2) {
+    fig.converged = fig.can_stop = false;
+    return fig;
   }
-  if (out.stopped_early) {
-    out.stop_reason =
-        (options.cancel != nullptr && options.cancel->load()) ? "cancelled" : "time bound";
-  }
-  if (out.samples == 0) {
-    throw InferenceError("sampling stopped (" + out.stop_reason +
-                         ") before the first sample after burn-in was kept");
-  }
-  for (std::size_t i = 0; i < tracked.size(); ++i) {
-    double s = 0;
-    for (const ChainRecord& rec : records) {
-      s += rec.sum[i] + static_cast<double>(rec.kept) * rec.shift[i];
+  const bool with_rhat = nchains >= 2 && nmin >= 2;
+  const auto total = static_cast<double>(total_kept);
+  std::vector<double> means(nchains);
+  double worst_rhat = 1.0, min_ess = std::numeric_limits<double>::infinity(), max_se = 0;
+  fig.atoms.resize(nd);
+  for (std::size_t j = 0; j < nd; ++j) {
+    const std::uint32_t p = diag_pos[j];
+    AtomDiagnostics& d = fig.atoms[j];
+    d.atom = diag_atoms[j];
+    // Gelman-Rubin R-hat with n the shortest chain.
+    double w = 0;
+    std::uint32_t with_samples = 0;
+    for (std::uint32_t k = 0; k < nchains; ++k) {
+      const ChainRecord& rec = records[k];
+      if (rec.kept == 0) continue;
+      means[with_samples++] = rec.mean(p);
+      if (rec.kept >= 2) w += rec.var(p);
     }
-    out.mean[tracked[i]] = s / static_cast<double>(out.samples);
-  }
-
-  // Gelman-Rubin R-hat (max over diagnosed atoms), with n the shortest chain.
-  std::uint64_t nmin = records[0].kept;
-  for (const ChainRecord& rec : records) nmin = std::min(nmin, rec.kept);
-  if (nchains >= 2 && nmin >= 2 && nd > 0) {
-    double worst = 1.0;
-    const auto n = static_cast<double>(nmin);
-    std::vector<double> means(nchains);
-    for (std::uint32_t p : diag_pos) {
-      double w = 0;
-      for (std::uint32_t k = 0; k < nchains; ++k) {
-        const ChainRecord& rec = records[k];
-        means[k] = rec.mean(p);
-        w += rec.var(p);
-      }
-      w /= nchains;
-      double b_over_n = variance(means);
+    w /= nchains;
+    const double b_over_n = variance(std::span<const double>(means.data(), with_samples));
+    if (with_rhat) {
+      const auto n = static_cast<double>(nmin);
       // R-hat is scale-free: a marginal of 0.99999989 in one chain and 0.99999988 in the other
       // (smk2000) would make it large though the chains agree to 1e-8. Atoms whose values vary
       // by less than 1e-6 (within and between chains) are left out.
       constexpr double kNegligible = 1e-12;
-      double r = 1.0;
       if (w + b_over_n < kNegligible) {
-        r = 1.0;
+        d.rhat = 1.0;
       } else if (w > 0) {
-        r = std::sqrt(((n - 1) / n * w + b_over_n) / w);
+        d.rhat = std::sqrt(((n - 1) / n * w + b_over_n) / w);
       } else {
-        r = std::numeric_limits<double>::infinity();  // constant chains that disagree
+        d.rhat = std::numeric_limits<double>::infinity();  // constant chains that disagree
       }
-      worst = std::max(worst, r);
+      worst_rhat = std::max(worst_rhat, d.rhat);
     }
-    out.rhat = worst;
-  }
-
-  // Effective sample size by batch means, summed over chains, minimum over diagnosed atoms; and
-  // the standard error of the pooled mean, sqrt(sum_k n_k^2 se_k^2) / N, maximum over them.
-  double min_ess = std::numeric_limits<double>::infinity();
-  double max_se = 0;
-  const auto total = static_cast<double>(out.samples);
-  for (std::size_t j = 0; j < nd; ++j) {
-    const std::uint32_t p = diag_pos[j];
+    // Effective sample size by batch means, summed over chains; the standard error of the pooled
+    // mean, sqrt(sum_k n_k^2 se_k^2) / N, or the spread of the chain means if that is larger.
     double ess = 0, pooled_var = 0;
     bool varies = false;
     for (const ChainRecord& rec : records) {
@@ -279,12 +179,202 @@ SamplingOutcome run_chains(const SamplerOptions& options, std::size_t num_atoms,
       ess += ess_k;
       pooled_var += nk * nk * s2 / ess_k;
     }
+    double se = std::sqrt(pooled_var) / total;
+    if (with_samples >= 2) se = std::max(se, std::sqrt(b_over_n / with_samples));
+    d.ess = ess;
+    d.std_error = se;
     if (varies) min_ess = std::min(min_ess, ess);
-    max_se = std::max(max_se, std::sqrt(pooled_var) / total);
+    max_se = std::max(max_se, se);
+    const bool precise = ess >= options.min_ess && se <= options.target_error + 1e-12;
+    const bool mixed = with_rhat && d.rhat < options.max_rhat;
+    d.ok = precise && mixed;
+    fig.converged = fig.converged && d.ok;
+    fig.can_stop = fig.can_stop && precise && (mixed || nchains < 2);
   }
-  if (!std::isinf(min_ess)) out.min_ess = min_ess;
-  if (nd > 0) out.max_std_error = max_se;
-  out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (with_rhat) fig.rhat = worst_rhat;
+  if (!std::isinf(min_ess)) fig.min_ess = min_ess;
+  fig.max_se = max_se;
+  return fig;
+}
+
+}  // namespace
+
+SamplingOutcome run_chains(const SamplerOptions& options, std::size_t num_atoms,
+                           std::span<const std::uint32_t> tracked,
+                           std::span<const std::uint32_t> diagnosed, const ChainFactory& factory) {
+  const auto t0 = Clock::now();
+  const std::uint32_t nchains = options.chains;
+  const std::uint32_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::uint32_t nthreads =
+      std::max(1u, std::min(options.threads == 0 ? cores : options.threads, nchains));
+  const bool automatic = options.samples == 0;
+  const std::uint64_t max_kept = automatic ? options.max_samples : options.samples;
+  const std::uint64_t min_kept = automatic ? options.min_samples : options.samples;
+  const std::uint64_t burn_in = options.burn_in;
+
+  // Positions of the diagnosed atoms among the tracked ones.
+  std::vector<std::uint32_t> pos_of(num_atoms, kNone);
+  for (std::size_t i = 0; i < tracked.size(); ++i)
+    pos_of[tracked[i]] = static_cast<std::uint32_t>(i);
+  std::vector<std::uint32_t> diag_pos, diag_atoms;
+  for (std::uint32_t a : diagnosed) {
+    if (pos_of[a] == kNone) continue;
+    diag_pos.push_back(pos_of[a]);
+    diag_atoms.push_back(a);
+  }
+  const std::size_t nd = diag_pos.size();
+
+  std::vector<ChainRecord> records(nchains);
+  std::atomic<bool> stop_time{false};
+
+  auto start_chain = [&](std::uint32_t k) {
+    ChainRecord& rec = records[k];
+    rec.shift.assign(tracked.size(), 0.0);
+    rec.sum.assign(tracked.size(), 0.0);
+    rec.sumsq.assign(tracked.size(), 0.0);
+    rec.batch.assign(static_cast<std::size_t>(kMaxBatches) * nd, 0.0);
+    rec.diag_values.assign(nd, 0.0);
+    rec.batch_size = std::max<std::uint64_t>(1, min_kept / kMaxBatches);
+    try {
+      rec.chain = factory(k, derive_seed(options.seed, k));
+    } catch (...) {
+      rec.error = std::current_exception();
+    }
+  };
+  auto advance = [&](std::uint32_t k, std::uint64_t steps) {
+    ChainRecord& rec = records[k];
+    if (rec.error || rec.stopped) return;
+    try {
+      for (std::uint64_t i = 0; i < steps; ++i) {
+        if ((options.cancel != nullptr && options.cancel->load()) || stop_time.load()) {
+          rec.stopped = true;
+          return;
+        }
+        if (options.max_seconds > 0 && seconds_since(t0) > options.max_seconds) {
+          stop_time.store(true);
+          rec.stopped = true;
+          return;
+        }
+        rec.chain->step();
+        if (++rec.steps <= burn_in) continue;
+        auto cur = rec.chain->current();
+        if (rec.kept == 0) {
+          for (std::size_t t = 0; t < tracked.size(); ++t) rec.shift[t] = cur[tracked[t]];
+        }
+        for (std::size_t t = 0; t < tracked.size(); ++t) {
+          const double v = cur[tracked[t]] - rec.shift[t];
+          rec.sum[t] += v;
+          rec.sumsq[t] += v * v;
+        }
+        for (std::size_t j = 0; j < nd; ++j) rec.diag_values[j] = cur[tracked[diag_pos[j]]];
+        rec.add_to_batch(rec.diag_values);
+        ++rec.kept;
+      }
+    } catch (...) {
+      rec.error = std::current_exception();
+    }
+  };
+
+  // The schedule, run by the last thread to reach the barrier after every round: the chains
+  // stop together at a check point where the criteria hold, at max_kept, or when one stopped.
+  std::uint64_t steps_done = 0, round_steps = 0, round_size = 1;
+  std::uint64_t next_check = min_kept;
+  auto last_round = Clock::now(), last_progress = t0;
+  auto schedule = [&]() noexcept {
+    steps_done += round_steps;
+    const std::uint64_t kept = steps_done > burn_in ? steps_done - burn_in : 0;
+    bool stop = kept >= max_kept;
+    for (const ChainRecord& rec : records) stop = stop || rec.stopped || rec.error != nullptr;
+    const auto now = Clock::now();
+    try {
+      if (!stop && automatic && kept >= next_check) {
+        stop = diagnose(records, diag_pos, diag_atoms, options).can_stop;
+        next_check = std::min(max_kept, kept + std::max(kMinCheckStep, kept / 8));
+      }
+      if (options.progress &&
+          std::chrono::duration<double>(now - last_progress).count() >= kProgressSeconds) {
+        last_progress = now;
+        SamplerProgress p;
+        for (const ChainRecord& rec : records) p.samples += rec.kept;
+        p.seconds = std::chrono::duration<double>(now - t0).count();
+        if (kept >= 2) {
+          const Figures fig = diagnose(records, diag_pos, diag_atoms, options);
+          p.max_std_error = fig.max_se;
+          p.rhat = fig.rhat;
+        }
+        options.progress(p);
+      }
+    } catch (...) {
+      // Progress is advisory; a failing callback must not take the chains down.
+    }
+    // Rounds of about kRoundSeconds that never cross a check point (the check points, not the
+    // rounds, decide the result, so timing-dependent round sizes keep it reproducible).
+    if (round_steps > 0) {
+      const double dt = std::chrono::duration<double>(now - last_round).count();
+      const double scale = dt > 0 ? kRoundSeconds / dt : 4.0;
+      round_size = std::clamp<std::uint64_t>(
+          static_cast<std::uint64_t>(static_cast<double>(round_size) * std::min(4.0, scale)), 1,
+          1u << 20);
+    }
+    last_round = now;
+    const std::uint64_t goal = burn_in + (automatic ? next_check : max_kept);
+    round_steps = stop || goal <= steps_done ? 0 : std::min(round_size, goal - steps_done);
+  };
+
+  std::barrier sync(static_cast<std::ptrdiff_t>(nthreads), schedule);
+  auto worker = [&](std::uint32_t t) {
+    for (std::uint32_t k = t; k < nchains; k += nthreads) start_chain(k);
+    sync.arrive_and_wait();
+    while (round_steps > 0) {
+      const std::uint64_t steps = round_steps;
+      for (std::uint32_t k = t; k < nchains; k += nthreads) advance(k, steps);
+      sync.arrive_and_wait();
+    }
+  };
+  if (nthreads == 1) {
+    worker(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (std::uint32_t t = 0; t < nthreads; ++t) pool.emplace_back(worker, t);
+    for (auto& th : pool) th.join();
+  }
+  for (const ChainRecord& rec : records) {
+    if (rec.error) std::rethrow_exception(rec.error);
+  }
+
+  SamplingOutcome out;
+  out.chains = nchains;
+  out.mean.assign(num_atoms, 0.0);
+  for (const ChainRecord& rec : records) {
+    out.samples += rec.kept;
+    out.stopped_early = out.stopped_early || rec.stopped;
+  }
+  out.at_max_samples = automatic && !out.stopped_early;
+  for (const ChainRecord& rec : records) {
+    out.at_max_samples = out.at_max_samples && rec.kept >= max_kept;
+  }
+  if (out.stopped_early) {
+    out.cancelled = options.cancel != nullptr && options.cancel->load();
+    out.stop_reason = out.cancelled ? "cancelled" : "time bound";
+  }
+  if (out.samples == 0) {
+    throw InferenceError("sampling stopped (" + out.stop_reason +
+                         ") before the first sample after burn-in was kept");
+  }
+  for (std::size_t i = 0; i < tracked.size(); ++i) {
+    double s = 0;
+    for (const ChainRecord& rec : records) {
+      if (rec.kept > 0) s += rec.sum[i] + static_cast<double>(rec.kept) * rec.shift[i];
+    }
+    out.mean[tracked[i]] = s / static_cast<double>(out.samples);
+  }
+  Figures fig = diagnose(records, diag_pos, diag_atoms, options);
+  out.rhat = fig.rhat;
+  out.min_ess = fig.min_ess;
+  if (nd > 0) out.max_std_error = fig.max_se;
+  out.converged = fig.converged;
+  out.diagnostics = std::move(fig.atoms);
+  out.seconds = seconds_since(t0);
   return out;
 }
 

@@ -34,13 +34,20 @@ struct SamplingOutcome {
   double rhat = std::numeric_limits<double>::quiet_NaN();
   double min_ess = std::numeric_limits<double>::quiet_NaN();
   double max_std_error = std::numeric_limits<double>::quiet_NaN();  ///< pooled, over diagnosed
+  /// Per diagnosed atom, in the order given; ok = meets the criteria of the options.
+  std::vector<AtomDiagnostics> diagnostics;
+  bool converged = false;  ///< every diagnosed atom ok (true when nothing is diagnosed)
   bool stopped_early = false;
+  bool at_max_samples = false;  ///< automatic stop: the chains reached max_samples
+  bool cancelled = false;
   std::string stop_reason;  ///< "time bound" or "cancelled"
   double seconds = 0;
 };
 
 /// Runs options.chains chains (burn_in + samples steps each, or the automatic stop of
-/// SamplerOptions::samples = 0) on min(threads, chains) threads.
+/// SamplerOptions::samples = 0) on min(threads, chains) threads. The chains advance together in
+/// rounds; the automatic stop looks at the pooled convergence figures at check points that
+/// depend on the sample count only (min_samples, then every 1/8 more).
 /// Chain k gets seed derive_seed(options.seed, k), so results depend on the seed only, not on the
 /// thread count (unless a time bound or cancel stops chains early). R-hat and ESS are computed
 /// over `diagnosed` atoms (a subset of `tracked`). Throws InferenceError when stopped before

@@ -15,6 +15,18 @@ double flip_probability(WorldState& state, std::uint32_t x) {
   return 1.0 / (1.0 + std::exp(-ds));
 }
 
+double group_flip_probability(WorldState& state, std::span<const std::uint32_t> group) {
+  const double s0 = state.score();
+  const std::uint64_t h0 = state.hard_violations();
+  for (std::uint32_t a : group) state.flip(a);
+  const double ds = state.score() - s0;
+  const std::uint64_t h1 = state.hard_violations();
+  for (auto it = group.rbegin(); it != group.rend(); ++it) state.flip(*it);
+  if (h1 > h0) return 0.0;
+  if (h1 < h0) return 1.0;
+  return 1.0 / (1.0 + std::exp(-ds));
+}
+
 std::size_t block_distribution(WorldState& state, std::uint32_t b, std::vector<double>& weights) {
   const GroundNetwork& net = state.net();
   auto atoms = net.block_atoms(b);

@@ -4,6 +4,7 @@
 /// MC-SAT to estimate marginals. The state is left unchanged.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "engine/infer/world_state.hpp"
@@ -13,6 +14,10 @@ namespace ksmc::engine::infer_detail {
 /// Probability that atom x (outside any block) has the value opposite to its current one. A flip
 /// that would violate more hard features than now has probability 0.
 double flip_probability(WorldState& state, std::uint32_t x);
+
+/// Probability that every atom of `group` has the value opposite to its current one (they flip
+/// together), 0 when that would violate more hard features than now.
+double group_flip_probability(WorldState& state, std::span<const std::uint32_t> group);
 
 /// Distribution of block b's true atom: weights[i] = P(atom i of the block is the true one),
 /// and for an at-most-one block weights[k] = P(none). Choices that break a hard feature get 0.

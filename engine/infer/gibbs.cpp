@@ -22,7 +22,12 @@ class GibbsChain final : public Chain {
  public:
   GibbsChain(const GroundNetwork& net, const SamplingPlan& plan, std::uint64_t seed,
              const HardInitOptions& init)
-      : net_(&net), state_(net), rng_(seed), cur_(net.num_atoms(), 0.0) {
+      : net_(&net),
+        ties_(&plan.ties),
+        vars_(&plan.variables),
+        state_(net),
+        rng_(seed),
+        cur_(net.num_atoms(), 0.0) {
     {
       SatState sat(net);
       init_hard_satisfying(sat, net, rng_, plan.atoms, plan.features, plan.propagation, init);
@@ -30,22 +35,14 @@ class GibbsChain final : public Chain {
     }
     // Atoms fixed by propagation keep their value; the others are sampling variables.
     for (std::uint32_t a : plan.atoms) cur_[a] = state_.value(a) ? 1.0 : 0.0;
-    std::vector<std::uint8_t> block_seen(net.num_blocks(), 0);
-    for (std::uint32_t a : plan.movable) {
-      std::uint32_t b = net.atom_block(make_id<AtomId>(a));
-      if (b == GroundNetwork::kNoBlock) {
-        vars_.push_back({a, false});
-      } else if (block_seen[b] == 0) {
-        block_seen[b] = 1;
-        vars_.push_back({b, true});
-      }
-    }
   }
 
   void step() override {
-    for (const Variable& v : vars_) {
+    for (const Variable& v : *vars_) {
       if (v.is_block) {
         block_update(v.id);
+      } else if (v.is_group) {
+        group_update(ties_->group(v.id));
       } else {
         atom_update(v.id);
       }
@@ -59,6 +56,15 @@ class GibbsChain final : public Chain {
     const double p_flip = flip_probability(state_, x);
     cur_[x] = state_.value(x) ? 1.0 - p_flip : p_flip;
     if (rng_.chance(p_flip)) state_.flip(x);
+  }
+
+  // The atoms of a tie group flip together (engine/infer/tie_groups.hpp).
+  void group_update(std::span<const std::uint32_t> group) {
+    const double p_flip = group_flip_probability(state_, group);
+    for (std::uint32_t a : group) cur_[a] = state_.value(a) ? 1.0 - p_flip : p_flip;
+    if (rng_.chance(p_flip)) {
+      for (std::uint32_t a : group) state_.flip(a);
+    }
   }
 
   // P(block's true atom = y) ∝ exp(score with y true), over the choices that keep the hard
@@ -81,10 +87,11 @@ class GibbsChain final : public Chain {
   }
 
   const GroundNetwork* net_;
+  const TieGroups* ties_;
+  const std::vector<Variable>* vars_;
   WorldState state_;
   Rng rng_;
   std::vector<double> cur_;
-  std::vector<Variable> vars_;
   std::vector<double> weights_;
 };
 

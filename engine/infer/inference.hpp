@@ -39,28 +39,52 @@ class HardConflictError : public InferenceError {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> forced_by;  ///< (atom, clause)
 };
 
+/// What a sampler reports while it runs (see SamplerOptions::progress).
+struct SamplerProgress {
+  std::uint64_t samples = 0;  ///< kept samples over all chains so far
+  double seconds = 0;         ///< since sampling started
+  /// Figures of the last convergence check over the sampled query atoms (NaN before the first):
+  /// the largest standard error and the largest R-hat.
+  double max_std_error = std::numeric_limits<double>::quiet_NaN();
+  double rhat = std::numeric_limits<double>::quiet_NaN();
+};
+
 /// Options shared by the samplers.
 struct SamplerOptions {
   std::uint64_t seed = 1;  ///< base seed; chain k uses a seed derived from (seed, k)
   /// Samples per chain kept after burn-in, honoured exactly. 0 (the default) = automatic: each
-  /// chain draws at least min_samples, then stops as soon as the batch-means standard error of
-  /// every diagnosed (query) marginal it estimates is at most target_error * sqrt(chains) (so the
-  /// pooled estimate's is about target_error), or at max_samples. Each chain decides from its own
-  /// samples only, so the result still depends on the seed alone, not on the thread count.
+  /// chain draws at least min_samples, then the chains stop together at the first check point
+  /// where every diagnosed (query) marginal meets the convergence criteria below (R-hat, ESS,
+  /// standard error), or at max_samples, or at the time bound. Check points are at fixed sample
+  /// counts, so the result depends on the seed alone, not on the thread count (unless the time
+  /// bound or cancel stops the chains).
   std::uint32_t samples = 0;
-  /// Automatic stop: target standard error of the pooled marginals. 0.005 puts 0.02 at four
-  /// standard errors: under the normal approximation a marginal is within 0.02 of its limit with
+  /// Convergence criterion: standard error of each pooled query marginal at most this. The
+  /// standard error is the larger of the batch-means estimate and the spread of the chain means
+  /// (sd / sqrt(chains)), so chains that disagree raise it. 0.005 puts 0.02 at four standard
+  /// errors: under the normal approximation a marginal is within 0.02 of its limit with
   /// probability 0.99994 (see tests/engine/infer/defaults_test.cpp).
   double target_error = 0.005;
+  /// Convergence criterion: Gelman-Rubin R-hat of each query marginal below this (Gelman & Rubin
+  /// 1992; Brooks & Gelman 1998 suggest 1.1 or less). Needs chains >= 2: one chain never counts as
+  /// converged (its automatic stop looks at ESS and standard error only).
+  double max_rhat = 1.1;
+  /// Convergence criterion: effective sample size (batch means, summed over the chains) of each
+  /// query marginal at least this (Vehtari et al. 2021 ask for 100 per chain with 4 chains).
+  double min_ess = 400;
   std::uint32_t min_samples = 1000;    ///< automatic stop: samples per chain at least
   std::uint32_t max_samples = 200000;  ///< automatic stop: samples per chain at most
   std::uint32_t burn_in = 100;         ///< samples per chain discarded first
-  std::uint32_t chains = 1;            ///< independent chains (R-hat needs >= 2)
-  std::uint32_t threads = 1;           ///< worker threads for the chains
-  double max_seconds = 0;              ///< wall-clock bound, 0 = none; stops early and says so
+  /// Independent chains, each from its own random start satisfying the hard formulas: chains
+  /// that end in different modes make R-hat large, which a single chain cannot show.
+  /// (`ksmc infer` runs 4 by default; the library keeps 1 for callers that want one chain.)
+  std::uint32_t chains = 1;
+  std::uint32_t threads = 1;  ///< worker threads for the chains; 0 = min(chains, cores)
+  double max_seconds = 0;     ///< wall-clock bound, 0 = none; stops early and says so
   const std::atomic<bool>* cancel = nullptr;  ///< set to true to stop (Ctrl-C); may be null
-  /// Called with the fraction done (0..1) from time to time; may be empty. Thread-safe calls.
-  std::function<void(double)> progress;
+  /// Called every 0.25 s or so while sampling; may be empty. Calls come from one thread at a
+  /// time.
+  std::function<void(const SamplerProgress&)> progress;
   /// Connected components with at most 2^exact_below_bits states (blocks counted as blocks) are
   /// solved by exact enumeration instead of being sampled, and components without features
   /// analytically; the chains run on the rest. 0 = sample every component (used by the
@@ -111,6 +135,11 @@ struct McSatOptions {
   /// over the samples (Rao-Blackwellization) instead of the average of the atom's value: same
   /// expectation, lower variance, about one Gibbs sweep of extra work per sample.
   bool rao_blackwell = true;
+  /// With rao_blackwell: after each MC-SAT step, redraw every sampling variable (atom, tie group,
+  /// block) from the full conditional just computed for the estimate, i.e. one Gibbs sweep. Both
+  /// kernels leave the distribution invariant; the sweep moves where near-deterministic slices
+  /// hold MC-SAT in place (entity resolution, tests/engine/infer/hard_models_test.cpp).
+  bool gibbs_sweep = true;
   [[nodiscard]] std::string validate() const;
 };
 
@@ -127,6 +156,25 @@ struct MaxWalkSatOptions {
   std::uint32_t tabu = 5;               ///< flips before an atom may flip again
   double max_seconds = 0;
   const std::atomic<bool>* cancel = nullptr;
+  /// After the search, flip single atoms (and tie groups) of the best state while a flip lowers
+  /// the cost, or keeps it and turns a true atom false: no true atom is left without support.
+  bool polish = true;
+  [[nodiscard]] std::string validate() const;
+};
+
+/// Convergence figures of one sampled query atom (over all chains).
+struct AtomDiagnostics {
+  std::uint32_t atom = 0;                                  ///< AtomId index
+  double rhat = std::numeric_limits<double>::quiet_NaN();  ///< NaN with one chain
+  double ess = std::numeric_limits<double>::quiet_NaN();   ///< effective sample size
+  double std_error = std::numeric_limits<double>::quiet_NaN();
+  bool ok = false;  ///< meets every criterion of SamplerOptions (R-hat, ESS, standard error)
+};
+
+/// Exact MAP as an integer linear program (engine/infer/map_ilp.cpp, GLPK's branch and cut).
+struct ExactMapOptions {
+  double max_seconds = 0;  ///< time bound of the solver, 0 = none; stopping early says so
+  const std::atomic<bool>* cancel = nullptr;
   [[nodiscard]] std::string validate() const;
 };
 
@@ -136,12 +184,19 @@ struct InferenceResult {
   std::uint64_t samples = 0;      ///< total kept samples over all chains (0 for exact)
   std::uint32_t chains = 0;
   double seconds = 0;
-  bool converged = true;                                   ///< R-hat below 1.1 (samplers) or exact
+  /// Exact, or every sampled query atom meets the criteria of SamplerOptions (R-hat below
+  /// max_rhat, ESS at least min_ess, standard error at most target_error).
+  bool converged = true;
   double rhat = std::numeric_limits<double>::quiet_NaN();  ///< max over atoms, NaN if one chain
   double min_ess = std::numeric_limits<double>::quiet_NaN();
-  /// Largest batch-means standard error of a sampled query marginal (NaN when nothing sampled).
+  /// Largest standard error of a sampled query marginal (NaN when nothing sampled).
   double max_std_error = std::numeric_limits<double>::quiet_NaN();
+  /// Per sampled query atom, in AtomId order (empty for exact or when nothing was sampled).
+  std::vector<AtomDiagnostics> diagnostics;
+  /// The criteria the verdict used (copied from SamplerOptions).
+  double criterion_rhat = 0, criterion_ess = 0, criterion_std_error = 0;
   bool stopped_early = false;  ///< time bound or cancel
+  bool cancelled = false;      ///< stopped by the cancel flag
   std::string message;         ///< human-readable note, e.g. "stopped after 2.0 s"
 };
 
@@ -150,6 +205,11 @@ struct MapResult {
   double cost = 0;                  ///< sum of weights of violated soft features
   std::uint64_t hard_violations = 0;
   std::uint64_t flips = 0;
+  std::uint64_t polish_flips = 0;  ///< flips made by the local-search polish
+  /// Exact MAP only: a lower bound on the cost from the LP relaxation (NaN otherwise), and
+  /// whether the solver proved the state optimal (cost = the ILP optimum).
+  double lp_bound = std::numeric_limits<double>::quiet_NaN();
+  bool optimal = false;
   double seconds = 0;
   bool stopped_early = false;
   std::string message;
@@ -170,6 +230,10 @@ InferenceResult infer_exact(const GroundNetwork& net, const ExactOptions& option
 InferenceResult infer_mcsat(const GroundNetwork& net, const McSatOptions& options = {});
 InferenceResult infer_gibbs(const GroundNetwork& net, const GibbsOptions& options = {});
 MapResult infer_map(const GroundNetwork& net, const MaxWalkSatOptions& options = {});
+/// MAP by integer linear programming: one 0/1 variable per atom, hard clauses and mutex blocks as
+/// constraints, one indicator per soft feature. Throws InferenceError when no state satisfies
+/// the hard features. Slow on large networks: meant for small ones and for checking MaxWalkSAT.
+MapResult infer_map_exact(const GroundNetwork& net, const ExactMapOptions& options = {});
 
 /// log sum over all states y of the unknown atoms (respecting hard features and blocks) of
 /// exp(sum of weights of satisfied features), plus net.log_constant(): the log unnormalized

@@ -10,6 +10,7 @@
 #include "engine/infer/inference.hpp"
 #include "engine/infer/rng.hpp"
 #include "engine/infer/sample_sat.hpp"
+#include "engine/infer/tie_groups.hpp"
 #include "engine/infer/world_state.hpp"
 
 namespace ksmc::engine {
@@ -47,6 +48,50 @@ struct Cost {
 
 Cost cost_of(const WorldState& st) {
   return {st.hard_violations(), std::max(0.0, st.total_soft_weight() - st.score())};
+}
+
+// Local-search polish of a MaxWalkSAT state: single atoms outside blocks, and tie groups as a
+// whole (engine/infer/tie_groups.hpp), are flipped while a flip lowers the cost, or keeps it and
+// turns a true atom false, never adding a hard violation. MaxWalkSAT stops at its best state,
+// where atoms that no weight supports may be left true; after the polish no single flip (or
+// group flip) improves the state and no true atom is without support. Each flip lowers (cost,
+// number of true atoms) lexicographically, so this ends. Returns the number of flips.
+std::uint64_t polish(WorldState& st, std::span<const std::uint32_t> atoms, const TieGroups& ties) {
+  const GroundNetwork& net = st.net();
+  constexpr double kEps = 1e-9;
+  std::uint64_t flips = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::uint32_t a : atoms) {
+      if (net.atom_block(make_id<AtomId>(a)) != GroundNetwork::kNoBlock) continue;
+      if (!ties.group_of.empty() && ties.group_of[a] != TieGroups::kNoGroup) continue;
+      double ds = 0;
+      std::int64_t dh = 0;
+      st.flip_delta(a, ds, dh);
+      if (dh > 0) continue;
+      if (dh < 0 || ds > kEps || (ds >= -kEps && st.value(a))) {
+        st.flip(a);
+        ++flips;
+        changed = true;
+      }
+    }
+    for (std::uint32_t g = 0; g < ties.size(); ++g) {
+      auto group = ties.group(g);
+      const double s0 = st.score();
+      const std::uint64_t h0 = st.hard_violations();
+      const bool was_true = st.value(group.front());
+      for (std::uint32_t a : group) st.flip(a);
+      const double ds = st.score() - s0;
+      const std::uint64_t h1 = st.hard_violations();
+      if (h1 < h0 || (h1 == h0 && (ds > kEps || (ds >= -kEps && was_true)))) {
+        flips += group.size();
+        changed = true;
+        continue;
+      }
+      for (auto it = group.rbegin(); it != group.rend(); ++it) st.flip(*it);
+    }
+  }
+  return flips;
 }
 
 }  // namespace
@@ -168,6 +213,16 @@ MapResult infer_map(const GroundNetwork& net, const MaxWalkSatOptions& options) 
       }
     }
   }
+  if (options.polish &&
+      !(result.stopped_early && options.cancel != nullptr && options.cancel->load())) {
+    std::vector<std::uint32_t> open;
+    for (std::uint32_t a : atoms) {
+      if (prop.fixed.empty() || prop.fixed[a] == HardPropagation::kOpen) open.push_back(a);
+    }
+    st.assign(best);
+    result.polish_flips = polish(st, open, find_tie_groups(net, features, open));
+    best = st.values();
+  }
   StateCost exact = evaluate_state(net, best);
   result.state = std::move(best);
   result.cost = exact.cost;
@@ -180,6 +235,9 @@ MapResult infer_map(const GroundNetwork& net, const MaxWalkSatOptions& options) 
         std::string(options.cancel != nullptr && options.cancel->load() ? "cancelled"
                                                                         : "time bound") +
         ")";
+  }
+  if (result.polish_flips > 0) {
+    result.message += "; local-search polish: " + std::to_string(result.polish_flips) + " flips";
   }
   if (result.hard_violations > 0) {
     result.message += "; " + std::to_string(result.hard_violations) +

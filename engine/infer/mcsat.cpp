@@ -10,6 +10,7 @@
 #include "engine/infer/inference.hpp"
 #include "engine/infer/plan.hpp"
 #include "engine/infer/sample_sat.hpp"
+#include "engine/infer/tie_groups.hpp"
 #include "engine/infer/variables.hpp"
 #include "engine/infer/world_state.hpp"
 
@@ -27,7 +28,8 @@ class McSatChain final : public Chain {
         sat_(net),
         rng_(seed),
         cur_(net.num_atoms(), 0.0),
-        rao_blackwell_(options.rao_blackwell) {
+        rao_blackwell_(options.rao_blackwell),
+        gibbs_sweep_(options.rao_blackwell && options.gibbs_sweep) {
     for (std::uint32_t f : plan.features) {
       const GroundFeature& feat = net.feature(f);
       if (feat.hard) {
@@ -60,17 +62,9 @@ class McSatChain final : public Chain {
     if (rao_blackwell_) {
       world_ = std::make_unique<WorldState>(net);
       world_->assign(sat_.values());
-      std::vector<std::uint8_t> block_seen(net.num_blocks(), 0);
-      for (std::uint32_t a : plan.movable) {
-        std::uint32_t b = net.atom_block(make_id<AtomId>(a));
-        if (b == GroundNetwork::kNoBlock) {
-          vars_.push_back({a, false});
-        } else if (block_seen[b] == 0) {
-          block_seen[b] = 1;
-          vars_.push_back({b, true});
-        }
-      }
     }
+    pairs_ = find_mirror_pairs(net, plan.features, plan.movable);
+    if (!pairs_.empty()) slice_ties_ = std::make_unique<SliceTies>(net.num_atoms());
   }
 
   void step() override {
@@ -84,6 +78,11 @@ class McSatChain final : public Chain {
         sat_.activate_clauses(begin, end);
       }
     }
+    if (slice_ties_) {
+      // Atoms tied in this slice move as groups (engine/infer/tie_groups.hpp).
+      slice_ties_->rebuild(pairs_, [this](std::uint32_t c) { return sat_.active(c); });
+      sat_.set_ties(&slice_ties_->groups());
+    }
     sat_.sample(rng_, params_, plan_->movable);
     if (!rao_blackwell_) {
       for (std::uint32_t a : plan_->movable) cur_[a] = sat_.value(a) ? 1.0 : 0.0;
@@ -93,16 +92,50 @@ class McSatChain final : public Chain {
     for (std::uint32_t a : plan_->movable) {
       if (w.value(a) != sat_.value(a)) w.flip(a);
     }
-    for (const Variable& v : vars_) {
+    // Rao-Blackwellized values at the MC-SAT sample; with gibbs_sweep each variable is then also
+    // redrawn from that conditional (a Gibbs sweep after the MC-SAT step: both kernels leave the
+    // model's distribution invariant, and the sweep moves where near-deterministic slices hold
+    // MC-SAT in place).
+    for (const Variable& v : plan_->variables) {
+      if (v.is_group) {
+        auto group = plan_->ties.group(v.id);
+        const double p_flip = group_flip_probability(w, group);
+        for (std::uint32_t a : group) cur_[a] = w.value(a) ? 1.0 - p_flip : p_flip;
+        if (gibbs_sweep_ && rng_.chance(p_flip)) {
+          for (std::uint32_t a : group) flip_both(a);
+        }
+        continue;
+      }
       if (!v.is_block) {
         const double p_flip = flip_probability(w, v.id);
         cur_[v.id] = w.value(v.id) ? 1.0 - p_flip : p_flip;
+        if (gibbs_sweep_ && rng_.chance(p_flip)) flip_both(v.id);
         continue;
       }
-      block_distribution(w, v.id, weights_);
+      const std::size_t now = block_distribution(w, v.id, weights_);
       auto atoms = net_->block_atoms(v.id);
       for (std::size_t i = 0; i < atoms.size(); ++i) cur_[index(atoms[i])] = weights_[i];
+      if (!gibbs_sweep_) continue;
+      double u = rng_.uniform();
+      std::size_t pick = now;
+      for (std::size_t i = 0; i < weights_.size(); ++i) {
+        if (u < weights_[i]) {
+          pick = i;
+          break;
+        }
+        u -= weights_[i];
+      }
+      if (weights_[pick] == 0 || pick == now) continue;
+      set_block_choice(w, v.id, pick);
+      for (AtomId a : atoms) {
+        if (sat_.value(index(a)) != w.value(index(a))) sat_.toggle(index(a));
+      }
     }
+  }
+
+  void flip_both(std::uint32_t a) {
+    world_->flip(a);
+    sat_.toggle(a);
   }
 
   [[nodiscard]] std::span<const double> current() const override { return cur_; }
@@ -118,8 +151,10 @@ class McSatChain final : public Chain {
   std::vector<double> select_;
   SampleSatParams params_;
   bool rao_blackwell_;
+  bool gibbs_sweep_;
   std::unique_ptr<WorldState> world_;  // the sample with feature-level counts, for conditionals
-  std::vector<Variable> vars_;
+  std::vector<MirrorPair> pairs_;
+  std::unique_ptr<SliceTies> slice_ties_;
   std::vector<double> weights_;
 };
 

@@ -19,12 +19,14 @@ std::uint64_t derive_chain_seed(std::uint64_t seed, std::uint64_t stream) {
 
 std::string SamplerOptions::validate() const {
   if (samples == 0) {
-    if (!std::isfinite(target_error) || target_error <= 0) return "target_error: must be > 0";
+    if (target_error <= 0) return "target_error: must be > 0";
     if (min_samples == 0) return "min_samples: must be at least 1";
     if (max_samples < min_samples) return "max_samples: must be at least min_samples";
   }
+  if (!std::isfinite(target_error) || target_error < 0) return "target_error: must be >= 0";
+  if (!(max_rhat > 1)) return "max_rhat: must be > 1";
+  if (!std::isfinite(min_ess) || min_ess < 0) return "min_ess: must be >= 0";
   if (chains == 0) return "chains: must be at least 1";
-  if (threads == 0) return "threads: must be at least 1";
   if (!std::isfinite(max_seconds) || max_seconds < 0) {
     return "max_seconds: must be >= 0 (0 = no bound)";
   }

@@ -57,7 +57,33 @@ SamplingPlan make_plan(const GroundNetwork& net, std::uint32_t exact_below_bits)
   for (std::uint32_t a : plan.atoms) {
     if (plan.propagation.fixed[a] == HardPropagation::kOpen) plan.movable.push_back(a);
   }
+  plan.ties = find_tie_groups(net, plan.features, plan.movable);
+  plan.variables = sampling_variables(net, plan.movable, plan.ties);
   return plan;
+}
+
+std::vector<Variable> sampling_variables(const GroundNetwork& net,
+                                         std::span<const std::uint32_t> movable,
+                                         const TieGroups& ties) {
+  std::vector<Variable> vars;
+  std::vector<std::uint8_t> block_seen(net.num_blocks(), 0);
+  std::vector<std::uint8_t> group_seen(ties.size(), 0);
+  for (std::uint32_t a : movable) {
+    const std::uint32_t b = net.atom_block(make_id<AtomId>(a));
+    if (b != GroundNetwork::kNoBlock) {
+      if (block_seen[b] == 0) vars.push_back({b, true});
+      block_seen[b] = 1;
+      continue;
+    }
+    const std::uint32_t g = ties.group_of.empty() ? TieGroups::kNoGroup : ties.group_of[a];
+    if (g == TieGroups::kNoGroup) {
+      vars.push_back({a, false});
+    } else if (group_seen[g] == 0) {
+      group_seen[g] = 1;
+      vars.push_back({g, false, true});
+    }
+  }
+  return vars;
 }
 
 std::string plan_note(const SamplingPlan& plan) {
@@ -66,6 +92,10 @@ std::string plan_note(const SamplingPlan& plan) {
     note += "; " + std::to_string(plan.exact_components) + " of " +
             std::to_string(plan.exact_components + plan.sampled_components) +
             " connected components solved exactly";
+  }
+  if (plan.ties.size() > 0) {
+    note += "; " + std::to_string(plan.ties.members.size()) +
+            " atoms tied by hard formulas move in " + std::to_string(plan.ties.size()) + " groups";
   }
   if (plan.propagation.fixed_count > 0) {
     note +=

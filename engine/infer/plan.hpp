@@ -8,6 +8,8 @@
 
 #include "engine/ground/ground_network.hpp"
 #include "engine/infer/propagate.hpp"
+#include "engine/infer/tie_groups.hpp"
+#include "engine/infer/variables.hpp"
 
 namespace ksmc::engine::infer_detail {
 
@@ -20,6 +22,10 @@ struct SamplingPlan {
   /// hard features has these values, so chains start from them and do not move those atoms.
   HardPropagation propagation;
   std::vector<std::uint32_t> movable;  ///< sampled atoms not fixed by propagation, ascending
+  /// Movable atoms tied by hard two-literal clauses: they move as a group.
+  TieGroups ties;
+  /// The sampling variables over `movable`: one per atom alone, per tie group, per mutex block.
+  std::vector<Variable> variables;
   std::size_t exact_components = 0;
   std::size_t sampled_components = 0;
 };
@@ -29,6 +35,12 @@ struct SamplingPlan {
 /// exactly solved component has no state satisfying its hard features, and HardConflictError
 /// when unit propagation shows that the sampled components have none.
 SamplingPlan make_plan(const GroundNetwork& net, std::uint32_t exact_below_bits);
+
+/// The sampling variables over `movable`: blocks, tie groups, single atoms, in order of first
+/// atom.
+std::vector<Variable> sampling_variables(const GroundNetwork& net,
+                                         std::span<const std::uint32_t> movable,
+                                         const TieGroups& ties);
 
 /// "; 3 of 5 components solved exactly" style note for result messages (empty if none).
 std::string plan_note(const SamplingPlan& plan);

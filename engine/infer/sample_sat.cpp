@@ -241,6 +241,21 @@ bool SatState::solve(Rng& rng, std::uint64_t max_flips, double noise) {
   return unsat_.empty();
 }
 
+template <typename Table>
+void SatState::group_move(std::span<const std::uint32_t> group, Rng& rng, const Table& accept) {
+  const auto before = static_cast<std::int64_t>(unsat_.size());
+  const std::size_t mark = undo_.size();
+  for (std::uint32_t a : group) flip(a);
+  const std::int64_t d = static_cast<std::int64_t>(unsat_.size()) - before;
+  const auto table = static_cast<std::int64_t>(accept.size()) - 1;
+  if (d <= 0 || (d <= table && rng.uniform() < accept[static_cast<std::size_t>(d)])) return;
+  const bool rec = recording_;
+  recording_ = false;
+  for (auto it = group.rbegin(); it != group.rend(); ++it) flip(*it);
+  recording_ = rec;
+  if (rec) undo_.resize(mark);
+}
+
 void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::uint32_t> movable) {
   if (movable.empty()) return;
   // e^{-d/T} for d = 1..kTable; more broken clauses are never accepted in practice.
@@ -255,10 +270,16 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
       walksat_move(rng, p.noise);
     } else {
       const std::uint32_t x = movable[rng.below(n)];
-      Move m = rng.chance(p.pair_probability) ? pair_move(x, rng) : random_move(x, rng);
-      if (!m.empty()) {
-        int d = delta(m);
-        if (d <= 0 || (d <= kTable && rng.uniform() < accept[d])) apply(m);
+      const auto group =
+          ties_ != nullptr ? ties_->group_of_atom(x) : std::span<const std::uint32_t>{};
+      if (!group.empty()) {
+        group_move(group, rng, accept);
+      } else {
+        Move m = rng.chance(p.pair_probability) ? pair_move(x, rng) : random_move(x, rng);
+        if (!m.empty()) {
+          int d = delta(m);
+          if (d <= 0 || (d <= kTable && rng.uniform() < accept[d])) apply(m);
+        }
       }
     }
     if (p.segment == 0) {

@@ -11,6 +11,7 @@
 
 #include "engine/ground/ground_network.hpp"
 #include "engine/infer/rng.hpp"
+#include "engine/infer/tie_groups.hpp"
 #include "engine/infer/world_state.hpp"
 
 namespace ksmc::engine::infer_detail {
@@ -58,6 +59,9 @@ class SatState {
     return true;
   }
   void activate_clauses(std::uint32_t begin, std::uint32_t end);
+  [[nodiscard]] bool active(std::uint32_t c) const { return (cs_[c] & kActive) != 0; }
+  /// Flips one atom outside any move (the caller keeps blocks consistent).
+  void toggle(std::uint32_t atom) { flip(atom); }
   [[nodiscard]] std::size_t num_false_active() const { return unsat_.size(); }
 
   /// Random state on `atoms` that agrees with `fixed` (HardPropagation values: 0 open, 1 false,
@@ -71,6 +75,11 @@ class SatState {
   /// Atoms WalkSAT moves must not flip (nonzero entries), e.g. values fixed by unit propagation;
   /// an empty span (the default) freezes nothing. The span must outlive its use.
   void set_frozen(std::span<const std::uint8_t> frozen) { frozen_ = frozen; }
+
+  /// Tie groups (engine/infer/tie_groups.hpp): a simulated-annealing move on an atom of a group
+  /// flips the whole group (a symmetric proposal, so the walk keeps its stationary law). Null
+  /// (the default): every atom moves alone. The groups must outlive their use.
+  void set_ties(const TieGroups* ties) { ties_ = ties; }
 
   /// WalkSAT on the active clauses until none is false or `max_flips` moves were made.
   /// Returns true when all active clauses hold.
@@ -92,6 +101,10 @@ class SatState {
   Move random_move(std::uint32_t atom, Rng& rng) const;
   Move pair_move(std::uint32_t atom, Rng& rng) const;
   void walksat_move(Rng& rng, double noise);
+  /// Flips every atom of `group`, keeping it with the Metropolis probability of the change in
+  /// false active clauses at the temperature (accept[d] = e^{-d/T}), undoing it otherwise.
+  template <typename Table>
+  void group_move(std::span<const std::uint32_t> group, Rng& rng, const Table& accept);
 
   // Per atom, the clauses it occurs in, each once, with how many positive and negative
   // literals of the atom the clause has (a grounding may repeat an atom: p(x,y) v p(y,x) at x=y).
@@ -116,6 +129,7 @@ class SatState {
   std::vector<std::uint32_t> block_true_;
   std::vector<std::uint32_t> undo_;
   std::span<const std::uint8_t> frozen_;
+  const TieGroups* ties_ = nullptr;
   bool recording_ = false;
   [[nodiscard]] bool frozen(std::uint32_t x) const { return !frozen_.empty() && frozen_[x] != 0; }
 };

@@ -16,6 +16,9 @@ InferenceResult run_sampler(const GroundNetwork& net, const SamplerOptions& opti
   result.method = method;
   result.marginals = plan.exact_marginals;
   result.chains = options.chains;
+  result.criterion_rhat = options.max_rhat;
+  result.criterion_ess = options.min_ess;
+  result.criterion_std_error = options.target_error;
   if (plan.atoms.empty()) {
     result.message = "every connected component solved exactly; no sampling needed";
   } else {
@@ -27,16 +30,19 @@ InferenceResult run_sampler(const GroundNetwork& net, const SamplerOptions& opti
     result.rhat = out.rhat;
     result.min_ess = out.min_ess;
     result.max_std_error = out.max_std_error;
-    result.converged = std::isnan(out.rhat) || out.rhat < 1.1;
+    result.converged = out.converged;
+    result.diagnostics = std::move(out.diagnostics);
     result.stopped_early = out.stopped_early;
+    result.cancelled = out.cancelled;
     result.message = std::to_string(out.samples) + " " + what + " in " +
                      std::to_string(out.chains) + " chain(s)" + plan_note(plan);
     if (out.stopped_early) result.message += "; stopped early (" + out.stop_reason + ")";
-    if (options.samples == 0 && !out.stopped_early && out.max_std_error > options.target_error) {
-      char buf[160];
+    if (out.at_max_samples && !out.converged) {
+      char buf[200];
       std::snprintf(buf, sizeof buf,
-                    "; standard error target %g not reached at max_samples (largest %.4f)",
-                    options.target_error, out.max_std_error);
+                    "; convergence criteria not met at max_samples (largest standard error "
+                    "%.4f, target %g; R-hat %.3f)",
+                    out.max_std_error, options.target_error, out.rhat);
       result.message += buf;
     }
   }

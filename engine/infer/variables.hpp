@@ -12,8 +12,9 @@
 namespace ksmc::engine::infer_detail {
 
 struct Variable {
-  std::uint32_t id = 0;  ///< atom index, or block index when is_block
+  std::uint32_t id = 0;  ///< atom index, block index when is_block, tie group when is_group
   bool is_block = false;
+  bool is_group = false;  ///< samplers only: a group of hard-tied atoms (tie_groups.hpp)
 };
 
 /// Variables of component c, in order of their first atom.

@@ -6,3 +6,5 @@ ksmc_add_test(infer_end_to_end_test SOURCES end_to_end_test.cpp
               LIBS ksmc_infer ksmc_ground ksmc_model ksmc::grammar)
 ksmc_add_test(infer_defaults_test SOURCES defaults_test.cpp rockit_test.cpp
               LIBS ksmc_infer ksmc_ground ksmc_model ksmc::grammar)
+ksmc_add_test(infer_hard_models_test SOURCES hard_models_test.cpp
+              LIBS ksmc_infer ksmc_ground ksmc_model ksmc::grammar)

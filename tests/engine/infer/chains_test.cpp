@@ -50,11 +50,24 @@ TEST(Chains, GibbsDeterministicAcrossThreads) {
 
 TEST(Chains, RhatNearOneForMixingChainsAndEssPositive) {
   SmokersNetwork s = smokers_network();
-  InferenceResult r = infer_mcsat(s.net, four_chains(2));
+  McSatOptions o = four_chains(2);
+  InferenceResult r = infer_mcsat(s.net, o);
   ASSERT_FALSE(std::isnan(r.rhat));
   EXPECT_GE(r.rhat, 1.0);
   EXPECT_LT(r.rhat, 1.1);
-  EXPECT_TRUE(r.converged);
+  ASSERT_FALSE(r.diagnostics.empty());
+  for (const AtomDiagnostics& d : r.diagnostics) {
+    EXPECT_TRUE(s.net.is_query(make_id<AtomId>(d.atom)));
+    EXPECT_LT(d.rhat, 1.1);
+    EXPECT_GT(d.ess, 0.0);
+    EXPECT_GE(d.std_error, 0.0);  // 0 for atoms fixed by the hard formulas
+  }
+  // 2,000 samples: the standard errors are about 0.01, above the default criterion 0.005 ...
+  EXPECT_FALSE(r.converged);
+  // ... and within a looser one.
+  o.sampler.target_error = 0.03;
+  o.sampler.min_ess = 100;
+  EXPECT_TRUE(infer_mcsat(s.net, o).converged);
   ASSERT_FALSE(std::isnan(r.min_ess));
   EXPECT_GT(r.min_ess, 50.0);
   EXPECT_LE(r.min_ess, 2000.0);
@@ -78,9 +91,30 @@ TEST(Chains, OneChainHasNoRhat) {
   McSatOptions o;
   o.sampler.exact_below_bits = 0;
   o.sampler.samples = 1000;
+  o.sampler.target_error = 0.5;
+  o.sampler.min_ess = 0;
   InferenceResult r = infer_mcsat(net, o);
   EXPECT_TRUE(std::isnan(r.rhat));
   EXPECT_EQ(r.samples, 1000u);
+  EXPECT_FALSE(r.converged);  // one chain never counts as converged, whatever its errors
+  for (const AtomDiagnostics& d : r.diagnostics) EXPECT_FALSE(d.ok);
+}
+
+TEST(Chains, AutomaticStopWaitsForTheCriteriaOverAllChains) {
+  GroundNetwork net = grid_network();
+  McSatOptions o;
+  o.sampler.exact_below_bits = 0;
+  o.sampler.chains = 4;
+  o.sampler.threads = 2;
+  o.sampler.target_error = 0.01;
+  InferenceResult r = infer_mcsat(net, o);
+  EXPECT_TRUE(r.converged) << r.message;
+  EXPECT_LE(r.max_std_error, 0.01 + 1e-12);
+  EXPECT_LT(r.rhat, 1.1);
+  EXPECT_GE(r.min_ess, 400.0);
+  EXPECT_EQ(r.samples % 4, 0u);  // the chains stop together
+  o.sampler.threads = 1;
+  EXPECT_EQ(infer_mcsat(net, o).marginals, r.marginals);  // check points, not timing, decide
 }
 
 TEST(Chains, CancelBeforeStartThrowsAndTimeBoundStopsEarly) {
@@ -104,26 +138,29 @@ TEST(Chains, CancelBeforeStartThrowsAndTimeBoundStopsEarly) {
   EXPECT_LT(r.seconds, 5.0);
 }
 
-TEST(Chains, ProgressIsReportedAndReachesOne) {
+TEST(Chains, ProgressReportsSamplesTimeAndFigures) {
   GroundNetwork net = grid_network();
   std::mutex m;
-  std::vector<double> seen;
+  std::vector<SamplerProgress> seen;
   GibbsOptions o;
   o.sampler.exact_below_bits = 0;
   o.sampler.chains = 2;
   o.sampler.threads = 2;
-  o.sampler.samples = 1000;
-  o.sampler.progress = [&](double f) {
+  o.sampler.samples = 2'000'000;
+  o.sampler.max_seconds = 1.2;  // progress comes every 0.25 s or so
+  o.sampler.progress = [&](const SamplerProgress& p) {
     std::lock_guard<std::mutex> lock(m);
-    seen.push_back(f);
+    seen.push_back(p);
   };
-  infer_gibbs(net, o);
-  ASSERT_FALSE(seen.empty());
-  EXPECT_NEAR(*std::max_element(seen.begin(), seen.end()), 1.0, 1e-12);
-  for (double f : seen) {
-    EXPECT_GT(f, 0.0);
-    EXPECT_LE(f, 1.0);
+  InferenceResult r = infer_gibbs(net, o);
+  ASSERT_GE(seen.size(), 2u);
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    EXPECT_GE(seen[i].samples, seen[i - 1].samples);
+    EXPECT_GT(seen[i].seconds, seen[i - 1].seconds);
   }
+  EXPECT_LE(seen.back().samples, r.samples);
+  EXPECT_FALSE(std::isnan(seen.back().max_std_error));
+  EXPECT_FALSE(std::isnan(seen.back().rhat));
 }
 
 // Values 1 - 1e-8 * (u + k / 2), u uniform, k the chain: a marginal next to 1 on which the chains
@@ -152,7 +189,7 @@ TEST(Chains, RhatOfAMarginalNextToOneIsNearOne) {
   EXPECT_EQ(out.rhat, 1.0);
   EXPECT_NEAR(out.mean[0], 1.0 - 0.75e-8, 1e-10);
   EXPECT_GT(out.max_std_error, 0.0);
-  EXPECT_LT(out.max_std_error, 1e-10);
+  EXPECT_LT(out.max_std_error, 1e-8);  // the spread of the two chain means, 5e-9 apart
 }
 
 TEST(Chains, DerivedSeedsDiffer) {

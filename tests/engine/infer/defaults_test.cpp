@@ -131,7 +131,7 @@ TEST(InferDefaults, McSatWithinTolerancePerModel) {
       EXPECT_LE(r.max_std_error, 0.005 + 1e-12) << r.message;
     } else {
       // The cap: the error target was not reached (and the message says so).
-      EXPECT_NE(r.message.find("standard error target"), std::string::npos) << r.message;
+      EXPECT_NE(r.message.find("convergence criteria not met"), std::string::npos) << r.message;
       EXPECT_LT(r.max_std_error, 0.007) << r.message;
       ++capped;
     }
@@ -177,6 +177,7 @@ TEST(InferDefaults, AutomaticStopRespectsItsBounds) {
   o.sampler.target_error = 1e-9;  // unreachable: stops at max_samples
   EXPECT_EQ(infer_mcsat(net, o).samples, 600u);
   o.sampler.target_error = 0.5;  // reached at once: stops at min_samples (a multiple of 4 batches)
+  o.sampler.min_ess = 0;         // (400 samples cannot have an ESS of 400 unless independent)
   InferenceResult r = infer_mcsat(net, o);
   EXPECT_GE(r.samples, 400u);
   EXPECT_LE(r.samples, 440u);

@@ -30,8 +30,14 @@ TEST(InferOptions, ValidationNamesTheField) {
   m.sampler.chains = 0;
   EXPECT_EQ(m.validate().rfind("sampler.chains:", 0), 0u);
   m = {};
-  m.sampler.threads = 0;
-  EXPECT_EQ(m.validate().rfind("sampler.threads:", 0), 0u);
+  m.sampler.threads = 0;  // one per chain, up to the cores
+  EXPECT_EQ(m.validate(), "");
+  m = {};
+  m.sampler.max_rhat = 1.0;
+  EXPECT_EQ(m.validate().rfind("sampler.max_rhat:", 0), 0u);
+  m = {};
+  m.sampler.min_ess = -1;
+  EXPECT_EQ(m.validate().rfind("sampler.min_ess:", 0), 0u);
   m = {};
   m.sampler.max_seconds = -1;
   EXPECT_EQ(m.validate().rfind("sampler.max_seconds:", 0), 0u);
