@@ -24,6 +24,8 @@ class GibbsChain final : public Chain {
              const HardInitOptions& init)
       : net_(&net),
         ties_(&plan.ties),
+        soft_ties_(&plan.soft_ties),
+        soft_pairs_(&plan.soft_pairs),
         vars_(&plan.variables),
         state_(net),
         rng_(seed),
@@ -46,6 +48,18 @@ class GibbsChain final : public Chain {
       } else {
         atom_update(v.id);
       }
+    }
+    // Block moves over the soft-tied groups (engine/infer/tie_groups.hpp); the estimates come
+    // from the sweep above.
+    for (std::uint32_t g = 0; g < soft_ties_->size(); ++g) {
+      auto group = soft_ties_->group(g);
+      if (rng_.chance(group_flip_probability(state_, group))) {
+        for (std::uint32_t a : group) state_.flip(a);
+      }
+    }
+    for (const auto& [g1, g2] : *soft_pairs_) {
+      pair_group_move(state_, soft_ties_->group(g1), soft_ties_->group(g2), rng_,
+                      [this](std::uint32_t a) { state_.flip(a); });
     }
   }
 
@@ -88,6 +102,8 @@ class GibbsChain final : public Chain {
 
   const GroundNetwork* net_;
   const TieGroups* ties_;
+  const TieGroups* soft_ties_;
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>>* soft_pairs_;
   const std::vector<Variable>* vars_;
   WorldState state_;
   Rng rng_;

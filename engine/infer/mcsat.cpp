@@ -131,6 +131,21 @@ class McSatChain final : public Chain {
         if (sat_.value(index(a)) != w.value(index(a))) sat_.toggle(index(a));
       }
     }
+    if (gibbs_sweep_) soft_group_moves(w);
+  }
+
+  // Gibbs block moves over the soft-tied groups (plan.soft_ties), after the sweep.
+  void soft_group_moves(WorldState& w) {
+    for (std::uint32_t g = 0; g < plan_->soft_ties.size(); ++g) {
+      auto group = plan_->soft_ties.group(g);
+      if (rng_.chance(group_flip_probability(w, group))) {
+        for (std::uint32_t a : group) flip_both(a);
+      }
+    }
+    for (const auto& [g1, g2] : plan_->soft_pairs) {
+      pair_group_move(w, plan_->soft_ties.group(g1), plan_->soft_ties.group(g2), rng_,
+                      [this](std::uint32_t a) { flip_both(a); });
+    }
   }
 
   void flip_both(std::uint32_t a) {

@@ -59,6 +59,48 @@ SamplingPlan make_plan(const GroundNetwork& net, std::uint32_t exact_below_bits)
   }
   plan.ties = find_tie_groups(net, plan.features, plan.movable);
   plan.variables = sampling_variables(net, plan.movable, plan.ties);
+  {
+    // Soft-tied groups, kept only when they join more than one hard group or atom.
+    TieGroups all = find_tie_groups(net, plan.features, plan.movable, true);
+    TieGroups kept;
+    kept.group_of.assign(net.num_atoms(), TieGroups::kNoGroup);
+    kept.begin.push_back(0);
+    for (std::uint32_t g = 0; g < all.size(); ++g) {
+      auto members = all.group(g);
+      const std::size_t hard = plan.ties.group_of_atom(members.front()).size();
+      if (members.size() <= std::max<std::size_t>(1, hard)) continue;
+      for (std::uint32_t a : members) kept.group_of[a] = static_cast<std::uint32_t>(kept.size());
+      kept.members.insert(kept.members.end(), members.begin(), members.end());
+      kept.begin.push_back(static_cast<std::uint32_t>(kept.members.size()));
+    }
+    if (kept.size() > 0) plan.soft_ties = std::move(kept);
+  }
+  if (plan.soft_ties.size() > 1) {
+    constexpr std::size_t kMaxSoftPairs = 100000;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    std::vector<std::uint32_t> in_clause;
+    for (std::uint32_t f : plan.features) {
+      const GroundFeature& feat = net.feature(f);
+      for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) {
+        in_clause.clear();
+        for (Literal l : net.clause(c)) {
+          const std::uint32_t g = plan.soft_ties.group_of[index(l.atom())];
+          if (g != TieGroups::kNoGroup) in_clause.push_back(g);
+        }
+        std::sort(in_clause.begin(), in_clause.end());
+        in_clause.erase(std::unique(in_clause.begin(), in_clause.end()), in_clause.end());
+        for (std::size_t i = 0; i < in_clause.size(); ++i) {
+          for (std::size_t j = i + 1; j < in_clause.size(); ++j) {
+            pairs.emplace_back(in_clause[i], in_clause[j]);
+          }
+        }
+      }
+      if (pairs.size() > 4 * kMaxSoftPairs) break;
+    }
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    if (pairs.size() <= kMaxSoftPairs) plan.soft_pairs = std::move(pairs);
+  }
   return plan;
 }
 
@@ -96,6 +138,10 @@ std::string plan_note(const SamplingPlan& plan) {
   if (plan.ties.size() > 0) {
     note += "; " + std::to_string(plan.ties.members.size()) +
             " atoms tied by hard formulas move in " + std::to_string(plan.ties.size()) + " groups";
+  }
+  if (plan.soft_ties.size() > 0) {
+    note += "; " + std::to_string(plan.soft_ties.size()) + " soft-tied clusters (" +
+            std::to_string(plan.soft_pairs.size()) + " pairs) get block moves";
   }
   if (plan.propagation.fixed_count > 0) {
     note +=

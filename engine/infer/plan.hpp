@@ -24,6 +24,12 @@ struct SamplingPlan {
   std::vector<std::uint32_t> movable;  ///< sampled atoms not fixed by propagation, ascending
   /// Movable atoms tied by hard two-literal clauses: they move as a group.
   TieGroups ties;
+  /// Groups tied by hard or positive soft mirror pairs that are larger than the hard groups:
+  /// extra Gibbs block moves (tie_groups.hpp); only those of two or more hard groups or atoms.
+  TieGroups soft_ties;
+  /// Pairs of soft-tied groups that share a clause (e.g. two SameBib clusters in one
+  /// transitivity clause): Gibbs block moves over both at once (at most kMaxSoftPairs).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> soft_pairs;
   /// The sampling variables over `movable`: one per atom alone, per tie group, per mutex block.
   std::vector<Variable> variables;
   std::size_t exact_components = 0;

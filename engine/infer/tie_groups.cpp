@@ -33,7 +33,7 @@ struct UnionFind {
 }  // namespace
 
 TieGroups find_tie_groups(const GroundNetwork& net, std::span<const std::uint32_t> features,
-                          std::span<const std::uint32_t> movable) {
+                          std::span<const std::uint32_t> movable, bool with_soft) {
   TieGroups out;
   std::vector<std::uint8_t> ok(net.num_atoms(), 0);
   for (std::uint32_t a : movable) {
@@ -42,7 +42,7 @@ TieGroups find_tie_groups(const GroundNetwork& net, std::span<const std::uint32_
   std::vector<std::uint64_t> pairs;
   for (std::uint32_t f : features) {
     const GroundFeature& feat = net.feature(f);
-    if (!feat.hard) continue;
+    if (!feat.hard && !(with_soft && feat.weight > 0)) continue;
     for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) {
       auto lits = net.clause(c);
       if (lits.size() != 2) continue;

@@ -32,9 +32,12 @@ struct TieGroups {
 };
 
 /// Groups of two or more atoms of `movable` (outside mutex blocks) tied by the hard clauses of
-/// `features`, as above.
+/// `features`, as above; with_soft: also by mirror pairs of positive-weight soft clauses (atoms
+/// that are usually equal, e.g. SameTitle(t1,t2) => SameBib(b1,b2) of weight 4 and its converse
+/// of weight 2: Gibbs block moves over these groups, drawn from the exact conditional, move a
+/// whole cluster at once; any fixed blocking leaves the distribution invariant).
 TieGroups find_tie_groups(const GroundNetwork& net, std::span<const std::uint32_t> features,
-                          std::span<const std::uint32_t> movable);
+                          std::span<const std::uint32_t> movable, bool with_soft = false);
 
 /// Two mirror clauses (l1 v l2) and (!l1 v !l2) of two movable atoms a, b outside blocks: when
 /// both hold, a and b are tied (a = b or a = !b).
