@@ -147,7 +147,14 @@ int write_output(std::string_view command, const std::string& path, const std::s
 namespace {
 // The one process-wide flag: a signal handler can reach nothing else.
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_signal(int /*sig*/) { g_interrupted.store(true); }
+// The first signal sets the flag (commands stop and write what they may); a second one ends the
+// process at once, with only async-signal-safe calls.
+extern "C" void on_signal(int /*sig*/) {
+  if (!g_interrupted.exchange(true)) return;
+  constexpr char kMessage[] = "ksmc: second interrupt: stopped at once\n";
+  [[maybe_unused]] const auto n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  ::_exit(130);
+}
 }  // namespace
 
 const std::atomic<bool>* interrupt_flag() { return &g_interrupted; }

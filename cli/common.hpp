@@ -87,7 +87,8 @@ std::string write_file_atomically(const std::string& path, const std::string& co
 int write_output(std::string_view command, const std::string& path, const std::string& text);
 
 /// Set by SIGINT/SIGTERM while a command runs; the grounder and samplers poll it. Installed by
-/// main(). A command that sees it set writes nothing and returns kInterrupted.
+/// main(). A command that sees it set writes nothing (`infer` while sampling: the marginals so
+/// far) and returns kInterrupted. A second signal ends the process at once with exit code 130.
 const std::atomic<bool>* interrupt_flag();
 void install_interrupt_handler();
 /// Prints "<command>: interrupted after <what>; nothing written" and returns kInterrupted.

@@ -3,12 +3,16 @@
 //
 // Exit codes: 0 success; 2 bad input or usage (also inference that cannot run: a component too
 // large for --method exact, hard formulas that cannot be satisfied); 130 interrupted (Ctrl-C or
-// SIGTERM): grounding or the sampler stops, nothing is written, stderr says how far it got.
+// SIGTERM). Interrupted while grounding or before the first sample: nothing is written. While
+// sampling: the marginals so far are written (marked not converged) and the exit code is still
+// 130; a second signal ends the process at once (cli/common.cpp).
 // --max-seconds bounds the whole run: grounding past it is an error (exit 2, nothing written);
-// the samplers get what is left and stop early with a note.
+// the samplers get what is left and stop early with a note. --sample-seconds (default 60) bounds
+// the automatic sample count; the samplers stop there and the verdict says whether they converged.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -33,9 +37,19 @@ struct InferArgs {
   std::vector<std::string> query;
   std::vector<std::string> query_files;
   std::string method = "mcsat";
-  engine::SamplerOptions sampler;
+  engine::SamplerOptions sampler = [] {
+    engine::SamplerOptions o;
+    o.chains = 4;   // several chains: R-hat shows chains stuck in different modes
+    o.threads = 0;  // one per chain, up to the cores (the output does not depend on it)
+    return o;
+  }();
+  /// Sampling time bound in seconds (0 = none); the default applies to the automatic sample
+  /// count only, an explicit value to every run.
+  double sample_seconds = 60;
+  bool sample_seconds_given = false;
   engine::ExactOptions exact;
   engine::MaxWalkSatOptions map;
+  bool map_exact = false;  ///< --method map --exact: integer programming instead of MaxWalkSAT
   std::string format = "text";
   int precision = 6;
   std::string output;
@@ -62,29 +76,32 @@ std::string bad_marginal(const std::vector<ReportedAtom>& atoms, const std::vect
   return {};
 }
 
-// Progress on stderr, only on a terminal; calls come serialized from the sampler.
+// Progress on stderr, only on a terminal; calls come serialized from the sampler. Shows what is
+// known (samples, time, the current worst standard error and R-hat), not a percentage.
 class Progress {
  public:
   explicit Progress(bool on) : on_(on) {}
-  std::function<void(double)> callback() {
+  std::function<void(const engine::SamplerProgress&)> callback() {
     if (!on_) return {};
-    return [this](double f) {
-      int pct = static_cast<int>(f * 100);
-      if (pct == last_) return;
-      last_ = pct;
-      std::cerr << fmt::format("\rksmc infer: {:3d}%", pct) << std::flush;
-      shown_ = true;
+    return [this](const engine::SamplerProgress& p) {
+      std::string line = fmt::format("ksmc infer: {} samples, {:.1f} s", p.samples, p.seconds);
+      if (!std::isnan(p.max_std_error)) {
+        line += fmt::format(", worst std error {:.4f}", p.max_std_error);
+      }
+      if (!std::isnan(p.rhat)) line += fmt::format(", R-hat {:.3f}", p.rhat);
+      const std::size_t width = std::max(width_, line.size());
+      std::cerr << "\r" << line << std::string(width - line.size(), ' ') << std::flush;
+      width_ = width;
     };
   }
   void clear() {
-    if (shown_) std::cerr << "\r                \r" << std::flush;
-    shown_ = false;
+    if (width_ > 0) std::cerr << "\r" << std::string(width_, ' ') << "\r" << std::flush;
+    width_ = 0;
   }
 
  private:
   bool on_;
-  bool shown_ = false;
-  int last_ = -1;
+  std::size_t width_ = 0;
 };
 
 // A hard conflict found by unit propagation, at the formula it comes from, with the ground clause
@@ -136,6 +153,35 @@ void report_hard_conflict(const engine::HardConflictError& e, const engine::Mode
   }
 }
 
+// Chains that disagree (R-hat at or above the criterion) or barely move (ESS far below it) are
+// stuck: the warning says what to try for the method in use.
+void warn_if_stuck(const engine::InferenceResult& r, const std::string& method) {
+  if (r.diagnostics.empty()) return;
+  std::size_t disagree = 0, slow = 0;
+  for (const engine::AtomDiagnostics& d : r.diagnostics) {
+    if (!std::isnan(d.rhat) && d.rhat >= r.criterion_rhat) ++disagree;
+    if (d.ess < r.criterion_ess / 4) ++slow;
+  }
+  if (disagree == 0 && slow == 0) return;
+  const std::string advice =
+      method == "gibbs"
+          ? "single-site Gibbs cannot cross states that hard formulas cut apart: try --method "
+            "mcsat"
+          : "MC-SAT mixes slowly here (near-deterministic or symmetric couplings): give it more "
+            "time (--sample-seconds) or samples, and compare two --seed values";
+  if (disagree > 0) {
+    std::cerr << fmt::format(
+        "{}: warning: the chains disagree on {} atom(s) (R-hat up to {:.3f} >= {:g}): the "
+        "sampler is stuck and these marginals are unreliable; {}\n",
+        kCommand, disagree, r.rhat, r.criterion_rhat, advice);
+  } else {
+    std::cerr << fmt::format(
+        "{}: warning: {} atom(s) have an effective sample size below {:g} (smallest {:.1f}): "
+        "the sampler barely moves and these marginals are unreliable; {}\n",
+        kCommand, slow, r.criterion_ess / 4, r.min_ess, advice);
+  }
+}
+
 int run_infer(const InferArgs& args) {
   const TimeBound bound(args.sampler.max_seconds);
   grammar::SourceManager sources;
@@ -165,6 +211,10 @@ int run_infer(const InferArgs& args) {
   auto setup = prepare_grounding(std::move(*loaded), setup_request, sources, diags);
   if (!setup) return fail();
   setup->options.include_unconstrained_query_atoms = !args.no_unconstrained_query;
+  if (args.map_exact && args.method != "map") {
+    print_error(kCommand, "--exact needs --method map (for exact marginals use --method exact)");
+    return kBadInput;
+  }
   if (setup->query_items == 0) {
     print_error(kCommand, "no query: give -q PREDICATES/ATOMS or --query-file FILE");
     return kBadInput;
@@ -206,15 +256,23 @@ int run_infer(const InferArgs& args) {
   }
 
   Progress progress(stderr_is_terminal());
-  std::string text;
+  std::string text, verdict_line;
   const std::atomic<bool>* cancel = interrupt_flag();
   try {
     if (args.method == "map") {
-      engine::MaxWalkSatOptions mo = args.map;
-      mo.seed = args.sampler.seed;
-      mo.max_seconds = bound.remaining_seconds();
-      mo.cancel = cancel;
-      engine::MapResult r = engine::infer_map(*net, mo);
+      engine::MapResult r;
+      if (args.map_exact) {
+        engine::ExactMapOptions eo;
+        eo.max_seconds = bound.remaining_seconds();
+        eo.cancel = cancel;
+        r = engine::infer_map_exact(*net, eo);
+      } else {
+        engine::MaxWalkSatOptions mo = args.map;
+        mo.seed = args.sampler.seed;
+        mo.max_seconds = bound.remaining_seconds();
+        mo.cancel = cancel;
+        r = engine::infer_map(*net, mo);
+      }
       if (cancel->load()) {
         std::cerr << fmt::format(
             "ksmc infer: interrupted after {} MaxWalkSAT flips ({:.2f} s); "
@@ -223,12 +281,25 @@ int run_infer(const InferArgs& args) {
         return kInterrupted;
       }
       text = format_map(reported, r, args.format, info);
+      if (args.map_exact) {
+        verdict_line = fmt::format("cost {:.6g}", r.cost);
+        if (!std::isnan(r.lp_bound)) {
+          verdict_line +=
+              fmt::format(", LP bound {:.6g}, gap {:.6g}", r.lp_bound, r.cost - r.lp_bound);
+        }
+        verdict_line += r.optimal ? " (optimal: the integer program was solved exactly)"
+                                  : " (NOT proved optimal)";
+      }
       if (r.stopped_early) print_note(kCommand, r.message);
     } else {
       engine::InferenceResult r;
       engine::SamplerOptions so = args.sampler;
       so.cancel = cancel;
       so.max_seconds = bound.remaining_seconds();
+      if (args.sample_seconds > 0 && (so.samples == 0 || args.sample_seconds_given)) {
+        so.max_seconds = so.max_seconds > 0 ? std::min(so.max_seconds, args.sample_seconds)
+                                            : args.sample_seconds;
+      }
       so.progress = progress.callback();
       if (args.method == "exact") {
         r = engine::infer_exact(*net, args.exact);
@@ -242,27 +313,29 @@ int run_infer(const InferArgs& args) {
         r = engine::infer_mcsat(*net, mo);
       }
       progress.clear();
-      if (cancel->load()) {
-        std::cerr << fmt::format(
-            "ksmc infer: interrupted after {} samples ({:.2f} s); nothing "
-            "written\n",
-            r.samples, r.seconds);
-        return kInterrupted;
-      }
       if (std::string bad = bad_marginal(reported, r.marginals); !bad.empty()) {
         print_error(kCommand, bad);
         return kBadInput;
       }
       text = format_marginals(reported, r, args.format, args.precision, info);
-      if (r.stopped_early || r.message.find("target") != std::string::npos) {
+      if (cancel->load()) {
+        // First signal: the marginals so far are written, marked not converged.
+        r.converged = false;
+        text = format_marginals(reported, r, args.format, args.precision, info);
+        if (int code = write_output(kCommand, args.output, text); code != kOk) return code;
+        std::cerr << fmt::format(
+            "ksmc infer: interrupted after {} samples ({:.2f} s); the marginals so far are "
+            "written, NOT converged\n",
+            r.samples, r.seconds);
+        print_note(kCommand, format_verdict(reported, r));
+        return kInterrupted;
+      }
+      if (r.stopped_early || r.message.find("criteria") != std::string::npos) {
         print_note(kCommand, r.message);
       }
-      if (!r.converged) {
-        std::cerr << fmt::format(
-            "{}: warning: chains disagree (R-hat {:.3f} >= 1.1): the marginals are "
-            "unreliable; draw more samples, or use --method mcsat when hard formulas cut the "
-            "states apart\n",
-            kCommand, r.rhat);
+      warn_if_stuck(r, args.method);
+      if (std::string verdict = format_verdict(reported, r); !verdict.empty()) {
+        verdict_line = verdict;
       }
     }
   } catch (const engine::HardConflictError& e) {
@@ -279,7 +352,9 @@ int run_infer(const InferArgs& args) {
     return kBadInput;
   }
   if (cancel->load()) return report_interrupted(kCommand, "inference");
-  return write_output(kCommand, args.output, text);
+  const int code = write_output(kCommand, args.output, text);
+  if (code == kOk && !verdict_line.empty()) print_note(kCommand, verdict_line);
+  return code;
 }
 
 }  // namespace
@@ -305,12 +380,12 @@ void add_infer_command(CLI::App& app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--samples", args->sampler.samples,
                   "Samples per chain after burn-in, exactly (Alchemy: -maxSteps); default: "
-                  "automatic, at least --min-samples, then until every sampled query marginal's "
-                  "standard error is at most --target-error")
+                  "automatic, at least --min-samples, then until every sampled query marginal "
+                  "meets --max-rhat, --min-ess and --target-error, or --sample-seconds")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--target-error", args->sampler.target_error,
-                  "Automatic stop: standard error of the marginals (0.005: 0.02 is 4 standard "
-                  "errors)")
+                  "Convergence criterion and automatic stop: standard error of every sampled "
+                  "query marginal at most this (0.005: 0.02 is 4 standard errors)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--min-samples", args->sampler.min_samples,
@@ -323,11 +398,29 @@ void add_infer_command(CLI::App& app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--burn-in", args->sampler.burn_in, "Samples per chain discarded first")
       ->capture_default_str();
-  cmd->add_option("--chains", args->sampler.chains, "Independent chains (R-hat needs >= 2)")
+  cmd->add_option("--chains", args->sampler.chains,
+                  "Independent chains from random starts (R-hat needs >= 2; one chain never "
+                  "counts as converged)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--threads", args->sampler.threads, "Worker threads for the chains")
-      ->check(CLI::PositiveNumber)
+  cmd->add_option("--threads", args->sampler.threads,
+                  "Worker threads for the chains (0 = one per chain, up to the cores; the output "
+                  "does not depend on it)")
+      ->capture_default_str();
+  cmd->add_option("--sample-seconds", args->sample_seconds,
+                  "Time bound of the sampling in seconds (0 = none); by default it applies to "
+                  "the automatic sample count only, given explicitly to --samples too")
+      ->check(CLI::NonNegativeNumber)
+      ->each([args](const std::string&) { args->sample_seconds_given = true; })
+      ->capture_default_str();
+  cmd->add_option("--max-rhat", args->sampler.max_rhat,
+                  "Convergence criterion: R-hat of every sampled query atom below this")
+      ->check(CLI::Range(1.0 + 1e-9, 1e9))
+      ->capture_default_str();
+  cmd->add_option("--min-ess", args->sampler.min_ess,
+                  "Convergence criterion: effective sample size of every sampled query atom at "
+                  "least this")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   add_max_seconds_option(*cmd, args->sampler.max_seconds,
                          "grounding past it is an error; the samplers get what is left and stop "
@@ -340,6 +433,9 @@ void add_infer_command(CLI::App& app, Runner& run) {
                   "--method exact refuses components with more than 2^N states")
       ->check(CLI::Range(1, 40))
       ->capture_default_str();
+  cmd->add_flag("--exact", args->map_exact,
+                "With --method map: exact MAP by integer programming (GLPK) instead of "
+                "MaxWalkSAT; reports the cost and the gap to the LP bound");
   cmd->add_option("--max-flips", args->map.max_flips, "MaxWalkSAT flips per try")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

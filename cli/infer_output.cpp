@@ -82,6 +82,25 @@ std::string format_marginals(const std::vector<ReportedAtom>& atoms,
     j["min_ess"] = number_or_null(result.min_ess);
     j["max_std_error"] = number_or_null(result.max_std_error);
     j["converged"] = result.converged;
+    if (!result.diagnostics.empty()) {
+      std::vector<const std::string*> name_of;
+      for (const ReportedAtom& a : atoms) {
+        if (a.atom >= name_of.size()) name_of.resize(a.atom + 1, nullptr);
+        name_of[a.atom] = &a.name;
+      }
+      j["criteria"] = {{"max_rhat", result.criterion_rhat},
+                       {"min_ess", result.criterion_ess},
+                       {"max_std_error", result.criterion_std_error}};
+      nlohmann::ordered_json diag = nlohmann::ordered_json::object();
+      for (const engine::AtomDiagnostics& d : result.diagnostics) {
+        if (d.atom >= name_of.size() || name_of[d.atom] == nullptr) continue;
+        diag[*name_of[d.atom]] = {{"rhat", number_or_null(d.rhat)},
+                                  {"ess", number_or_null(d.ess)},
+                                  {"std_error", number_or_null(d.std_error)},
+                                  {"ok", d.ok}};
+      }
+      j["diagnostics"] = diag;
+    }
     j["stopped_early"] = result.stopped_early;
     j["message"] = result.message;
     j["network"] = run_json(info);
@@ -93,6 +112,73 @@ std::string format_marginals(const std::vector<ReportedAtom>& atoms,
   if (format == "table") return table(rows, "P(true)");
   std::string out;
   for (const auto& r : rows) out += r.first + " " + r.second + "\n";
+  return out;
+}
+
+std::string format_verdict(const std::vector<ReportedAtom>& atoms,
+                           const engine::InferenceResult& result, std::size_t max_listed) {
+  if (result.method == "exact") return {};
+  // No time here: with the seed fixed, the verdict of a run without a time bound is reproducible.
+  const std::string run = fmt::format("{} samples in {} chain(s)", result.samples, result.chains);
+  const std::string criteria =
+      fmt::format("R-hat < {:g}, ESS >= {:g} and standard error <= {:g}", result.criterion_rhat,
+                  result.criterion_ess, result.criterion_std_error);
+  if (result.diagnostics.empty()) {
+    return "converged: no query atom needed sampling (solved exactly or fixed by the evidence)";
+  }
+  std::vector<const std::string*> name_of;
+  for (const ReportedAtom& a : atoms) {
+    if (a.atom >= name_of.size()) name_of.resize(a.atom + 1, nullptr);
+    name_of[a.atom] = &a.name;
+  }
+  std::vector<const engine::AtomDiagnostics*> bad;
+  for (const engine::AtomDiagnostics& d : result.diagnostics) {
+    if (!d.ok) bad.push_back(&d);
+  }
+  const std::size_t n = result.diagnostics.size();
+  if (bad.empty() && !result.converged) {
+    // Interrupted: marked not converged whatever its figures.
+    return fmt::format(
+        "NOT converged (interrupted; {}): the {} sampled query atoms met {} when the run was "
+        "cut short",
+        run, n, criteria);
+  }
+  if (bad.empty()) {
+    const std::string ess = std::isnan(result.min_ess)
+                                ? std::string("no atom varies")
+                                : fmt::format("smallest ESS {:.0f}", result.min_ess);
+    return fmt::format(
+        "converged: every one of the {} sampled query atoms has {} ({}; largest "
+        "R-hat {:.3f}, {}, largest standard error {:.4f})",
+        n, criteria, run, result.rhat, ess, result.max_std_error);
+  }
+  // Worst first: by R-hat (chains that disagree), then by standard error.
+  const auto key = [](const engine::AtomDiagnostics* d) {
+    const double r = std::isnan(d->rhat) ? 1.0 : d->rhat;
+    return std::make_pair(r, d->std_error);
+  };
+  std::stable_sort(bad.begin(), bad.end(),
+                   [&](const auto* x, const auto* y) { return key(x) > key(y); });
+  std::string why;
+  if (result.chains < 2) why = "one chain, so R-hat cannot be computed; ";
+  if (result.cancelled) {
+    why += "interrupted; ";
+  } else if (result.stopped_early) {
+    why += "time bound reached; ";
+  }
+  std::string out =
+      fmt::format("NOT converged ({}{}): {} of {} sampled query atoms miss {}; worst:", why, run,
+                  bad.size(), n, criteria);
+  for (std::size_t i = 0; i < bad.size() && i < max_listed; ++i) {
+    const engine::AtomDiagnostics& d = *bad[i];
+    const std::string name = d.atom < name_of.size() && name_of[d.atom] != nullptr
+                                 ? *name_of[d.atom]
+                                 : "atom " + std::to_string(d.atom);
+    out += fmt::format("{} {} (R-hat {}, ESS {:.0f}, se {:.4f})", i == 0 ? "" : ";", name,
+                       std::isnan(d.rhat) ? std::string("n/a") : fmt::format("{:.3f}", d.rhat),
+                       d.ess, d.std_error);
+  }
+  if (bad.size() > max_listed) out += fmt::format("; and {} more", bad.size() - max_listed);
   return out;
 }
 
@@ -108,6 +194,9 @@ std::string format_map(const std::vector<ReportedAtom>& atoms, const engine::Map
     j["cost"] = result.cost;
     j["hard_violations"] = result.hard_violations;
     j["flips"] = result.flips;
+    j["polish_flips"] = result.polish_flips;
+    j["lp_bound"] = number_or_null(result.lp_bound);
+    j["optimal"] = result.optimal;
     j["seconds"] = result.seconds;
     j["stopped_early"] = result.stopped_early;
     j["message"] = result.message;

@@ -28,6 +28,13 @@ struct RunInfo {
 std::string format_marginals(const std::vector<ReportedAtom>& atoms,
                              const engine::InferenceResult& result, const std::string& format,
                              int precision, const RunInfo& info);
+/// The one-line verdict of a sampler run (exact runs: empty), e.g. "converged: every one of the
+/// 18 sampled query atoms has R-hat < 1.1, ESS >= 400 and standard error <= 0.005 (...)" or
+/// "NOT converged: 3 of 18 sampled query atoms miss ...; worst: A R-hat 1.9 ESS 12 se 0.08; ...",
+/// naming at most `max_listed` atoms, worst first.
+std::string format_verdict(const std::vector<ReportedAtom>& atoms,
+                           const engine::InferenceResult& result, std::size_t max_listed = 5);
+
 std::string format_map(const std::vector<ReportedAtom>& atoms, const engine::MapResult& result,
                        const std::string& format, const RunInfo& info);
 

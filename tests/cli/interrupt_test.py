@@ -4,10 +4,13 @@
     interrupt_test.py KSMC
 
 Long runs are started, a signal is sent after a moment, and each must exit 130 within a few
-seconds, say on stderr how far it got, and leave no output file (nor a temporary one) behind.
+seconds, say on stderr how far it got, and leave no output file (nor a temporary one) behind;
+except `infer` while sampling, which writes the marginals drawn so far (marked not converged).
+A second signal ends the process at once.
 --max-seconds must stop grounding with exit 2 and a message naming the formula, and stop the
 DDMCMC chain of `scene analyze` early with a note (its answer is still written).
 """
+import json
 import os
 import signal
 import subprocess
@@ -76,17 +79,51 @@ def main():
               "infer: stderr says how far it got: " + err.strip()[:200])
         check(os.listdir(out) == [], "infer: no output file left")
 
-        # 3. SIGINT while sampling (MC-SAT, many samples).
+        # 3. SIGINT while sampling (MC-SAT, many samples): the marginals so far are written.
         smokers = os.path.join(ROOT, "..", "shared", "corpus", "probcog", "test_smokers")
+        sampling = [ksmc, "infer", os.path.join(smokers, "wts.smoking.mln"), "-e",
+                    os.path.join(smokers, "smoking-test-peopleonly.db"), "-q", "Smokes,Cancer",
+                    "--exact-below", "0", "--samples", "100000000"]
         code, err, after, running = run_and_signal(
-            [ksmc, "infer", os.path.join(smokers, "wts.smoking.mln"), "-e",
-             os.path.join(smokers, "smoking-test-peopleonly.db"), "-q", "Smokes,Cancer",
-             "--exact-below", "0",
-             "--samples", "100000000", "-o", "out/m.txt"], d, signal.SIGINT, 1.5)
+            sampling + ["--format", "json", "-o", "out/m.json"], d, signal.SIGINT, 1.5)
         check(running and code == 130, f"infer: SIGINT while sampling gives exit 130 ({code})")
-        check("ksmc infer: interrupted after" in err and "nothing written" in err,
-              "infer: stderr says how many samples: " + err.strip()[:200])
-        check(os.listdir(out) == [], "infer (sampling): no output file left")
+        check(after < 10, f"infer: stops within 10 s of SIGINT ({after:.2f} s)")
+        check("ksmc infer: interrupted after" in err and "the marginals so far are written, NOT "
+              "converged" in err, "infer: stderr says how many samples: " + err.strip()[:200])
+        check("NOT converged (interrupted" in err, "infer: the verdict says interrupted: " + err)
+        check(os.listdir(out) == ["m.json"], f"infer (sampling): output written ({os.listdir(out)})")
+        if os.path.exists(os.path.join(out, "m.json")):
+            with open(os.path.join(out, "m.json")) as f:
+                j = json.load(f)
+            check(j["converged"] is False and j["stopped_early"] is True and j["samples"] > 0,
+                  f"infer (sampling): JSON marked not converged ({j['converged']}, {j['samples']})")
+            check(len(j["marginals"]) > 0 and all(0 <= p <= 1 for p in j["marginals"].values()),
+                  "infer (sampling): every query marginal is a probability")
+            os.remove(os.path.join(out, "m.json"))
+
+        # 3b. Two signals: the second ends the process at once, nothing written. Signals sent
+        # back to back merge into one, and the chains wind down within a round (about 20 ms), so
+        # the second comes 5 ms after the first; a try where the run had already finished is
+        # repeated (at most 3 tries).
+        for attempt in range(3):
+            for name in os.listdir(out):
+                os.remove(os.path.join(out, name))
+            p = subprocess.Popen(sampling + ["-o", "out/m.txt"], cwd=d, stdout=subprocess.PIPE,
+                                 stderr=subprocess.PIPE, text=True)
+            time.sleep(1.5)
+            p.send_signal(signal.SIGINT)
+            time.sleep(0.005)
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+            _, err = p.communicate(timeout=60)
+            if "second interrupt" in err:
+                break
+        check(p.returncode == 130, f"infer: two SIGINTs give exit 130 ({p.returncode})")
+        check("ksmc: second interrupt: stopped at once" in err,
+              "infer: stderr says the second interrupt stopped it: " + err.strip()[:200])
+        check(not os.path.exists(os.path.join(out, "m.txt")), "infer: two SIGINTs write no result")
+        for name in os.listdir(out):  # a temporary file of the interrupted write may remain
+            os.remove(os.path.join(out, name))
 
         # 4. SIGINT during the DDMCMC chain of scene analyze.
         scene = os.path.join(ROOT, "examples", "scenes", "fig1.scene.json")
