@@ -138,7 +138,8 @@ struct McSatOptions {
   /// With rao_blackwell: after each MC-SAT step, redraw every sampling variable (atom, tie group,
   /// block) from the full conditional just computed for the estimate, i.e. one Gibbs sweep. Both
   /// kernels leave the distribution invariant; the sweep moves where near-deterministic slices
-  /// hold MC-SAT in place (entity resolution, tests/engine/infer/hard_models_test.cpp).
+  /// hold MC-SAT in place (entity resolution, tests/engine/infer/hard_models_test.cpp). Used only
+  /// when the network has atoms tied by hard formulas (engine/infer/tie_groups.hpp).
   bool gibbs_sweep = true;
   [[nodiscard]] std::string validate() const;
 };

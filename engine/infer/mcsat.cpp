@@ -29,7 +29,9 @@ class McSatChain final : public Chain {
         rng_(seed),
         cur_(net.num_atoms(), 0.0),
         rao_blackwell_(options.rao_blackwell),
-        gibbs_sweep_(options.rao_blackwell && options.gibbs_sweep) {
+        // The sweep and the slice ties are for models with hard-tied atoms (symmetry, <=>): on
+        // Tuffy class (citation clusters) they made a sample 25x slower for no measured gain.
+        gibbs_sweep_(options.rao_blackwell && options.gibbs_sweep && plan.ties.size() > 0) {
     for (std::uint32_t f : plan.features) {
       const GroundFeature& feat = net.feature(f);
       if (feat.hard) {
@@ -64,6 +66,7 @@ class McSatChain final : public Chain {
       world_->assign(sat_.values());
     }
     pairs_ = find_mirror_pairs(net, plan.features, plan.movable);
+    if (plan.ties.size() == 0) pairs_.clear();
     if (!pairs_.empty()) slice_ties_ = std::make_unique<SliceTies>(net.num_atoms());
   }
 

@@ -68,7 +68,12 @@ SamplingPlan make_plan(const GroundNetwork& net, std::uint32_t exact_below_bits)
     for (std::uint32_t g = 0; g < all.size(); ++g) {
       auto members = all.group(g);
       const std::size_t hard = plan.ties.group_of_atom(members.front()).size();
-      if (members.size() <= std::max<std::size_t>(1, hard)) continue;
+      // Small clusters only: a block move over a large one (Tuffy class: papers linked by
+      // citations) is costly and almost never accepted.
+      constexpr std::size_t kMaxSoftCluster = 16;
+      if (members.size() <= std::max<std::size_t>(1, hard) || members.size() > kMaxSoftCluster) {
+        continue;
+      }
       for (std::uint32_t a : members) kept.group_of[a] = static_cast<std::uint32_t>(kept.size());
       kept.members.insert(kept.members.end(), members.begin(), members.end());
       kept.begin.push_back(static_cast<std::uint32_t>(kept.members.size()));
