@@ -21,6 +21,7 @@ packages=(
   graphviz libgraphviz-dev   # scene-graph pictures
   ccache                 # compiler cache (build.sh uses it when present)
   neovim                 # a real LSP client for the ksmc lsp test (tests/lsp/nvim_test.lua)
+  libglpk-dev            # exact MAP (integer programming)
 )
 if [ "${1:-}" = "--test" ]; then
   packages+=(
