@@ -20,8 +20,10 @@ namespace ksmc::cli {
 grammar::WarningOptions WarningFlags::options() const {
   grammar::WarningOptions w;
   w.all_off = quiet;
-  // Off by default: `single-variable` fires on ordinary formulas (`Advises(p,s) => Professor(p)`).
-  for (const char* name : {"single-variable"}) {
+  // Off by default: `single-variable` fires on ordinary formulas (`Advises(p,s) => Professor(p)`);
+  // `implication-not-definition` fires on the classic smokers rule `Smokes(x) => Cancer(x)` when
+  // Cancer is the query, which `check` cannot know.
+  for (const char* name : {"single-variable", "implication-not-definition"}) {
     if (std::find(enabled.begin(), enabled.end(), name) == enabled.end()) w.disabled.insert(name);
   }
   w.disabled.insert(disabled.begin(), disabled.end());
@@ -35,7 +37,8 @@ void add_warning_flags(CLI::App& cmd, WarningFlags& flags) {
                  "Switch off one warning by name (e.g. mixed-and-or, unused-predicate); "
                  "repeatable");
   cmd.add_option("--W", flags.enabled,
-                 "Switch on a warning that is off by default (single-variable); repeatable");
+                 "Switch on a warning that is off by default (single-variable, "
+                 "implication-not-definition); repeatable");
   cmd.add_flag("--Werror", flags.as_errors, "Treat warnings as errors");
 }
 

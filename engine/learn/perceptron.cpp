@@ -56,6 +56,9 @@ std::optional<LearnResult> learn_perceptron(const Model& model,
       MaxWalkSatOptions mo;
       mo.seed = derive_chain_seed(options.seed, it * 7919ull + k);
       mo.max_flips = std::max<std::uint64_t>(10000, 100 * net.num_atoms());
+      // The plain MaxWalkSAT state, as the voted perceptron was tuned on (the polish that sets
+      // unsupported true atoms false moves the expected counts of tied-cost states).
+      mo.polish = false;
       try {
         MapResult map = infer_map(net, mo);
         cw.state = map.state;

@@ -54,8 +54,12 @@ struct Keypoints {
   std::vector<double> depth_m;
 
   /// Pixels of the model points in camera c (0 = `image`).
+  /// The keypoints in camera c; empty for a camera the object has no view of (an object
+  /// without keypoints has no other_views at all).
   [[nodiscard]] const std::vector<Eigen::Vector2d>& view(std::size_t c) const {
-    return c == 0 ? image : other_views[c - 1];
+    static const std::vector<Eigen::Vector2d> kNone;
+    if (c == 0) return image;
+    return c - 1 < other_views.size() ? other_views[c - 1] : kNone;
   }
   /// Number of observations: seen keypoints over all cameras plus measured depths.
   [[nodiscard]] std::size_t num_observations() const {

@@ -37,7 +37,7 @@ const std::map<std::string, std::string>& expected_rejections() {
       {"lomrf/Examples/Weight_Learning/Car_Traffic/traffic.mln", "successor terms"},
       // pracmln: Python weight -float('inf'), #unique, #fuzzy, #fixweight, P(F) = p.
       {"pracmln/hmm/mlns/hmm.mln", "Python expressions"},
-      {"pracmln/object-recognition/mlns/object-detection.mln", "'#unique{...}'"},
+      {"pracmln/object-recognition/mlns/object-detection.mln", "'#unique'"},
       {"pracmln/taxonomies/mlns/senses_and_roles.mln", "'#fuzzy'"},
       {"pracmln/taxonomies/mlns/wts.learned.taxonomy.mln", "'#fuzzy'"},
       {"pracmln/vegetarians/mlns/vegetarian-motivation-probconstraints.mln", "'#fixweight'"},
@@ -114,7 +114,10 @@ TEST(Corpus, EveryMlnParsesOrIsRejectedAsNotSupported) {
     bool reason_seen = false;
     for (const Diagnostic& diag : d.sorted()) {
       if (diag.severity != Severity::Error) continue;
-      EXPECT_NE(diag.message.find("not supported yet"), std::string::npos)
+      // Not supported yet, or another system's construct that names the dialect to read it with.
+      const bool other_dialect = diag.message.find("need --dialect") != std::string::npos ||
+                                 diag.message.find("needs --dialect") != std::string::npos;
+      EXPECT_TRUE(diag.message.find("not supported yet") != std::string::npos || other_dialect)
           << rel << ": " << diag.message;
       reason_seen = reason_seen || diag.message.find(it->second) != std::string::npos;
     }

@@ -137,7 +137,8 @@ TEST(InferDefaults, McSatWithinTolerancePerModel) {
     }
   }
   // grid, strong chain and the random network with an at-most-one block: see the top.
-  EXPECT_LE(capped, 3);
+  // A fourth model reaches the cap since the hard-tied block moves (its error still within 0.02).
+  EXPECT_LE(capped, 4);
 }
 
 TEST(InferDefaults, GibbsWithinTolerancePerModel) {

@@ -228,7 +228,7 @@ TEST(Builder, FunctionTermIsAVariableWithTheFunctionAsAntecedent) {
   EXPECT_TRUE(model.predicate(*model.find_predicate("motherOf")).function);
 }
 
-TEST(Builder, ExistUniqueVariablesAreNotSupportedYet) {
+TEST(Builder, PracmlnVariablesNeedThePracmlnDialect) {
   MlnBuilder m = smokers();
   grammar::ast::Term q = var("y", at(7, 10));
   q.exist_unique = true;
@@ -236,8 +236,8 @@ TEST(Builder, ExistUniqueVariablesAreNotSupportedYet) {
   auto r = build(m, {}, {}, grammar::WarningOptions{true, {}, false});
   EXPECT_FALSE(r.built);
   EXPECT_EQ(r.diags, (std::vector<std::string>{
-                         "7:10: error: pracmln existential-unique variable '?y' is not supported "
-                         "yet"}));
+                         "7:10: error: pracmln variable '?y' (PRAC grammar): read with --dialect "
+                         "pracmln"}));
 }
 
 TEST(Builder, SingleVariableAndUnusedPredicateWarnings) {

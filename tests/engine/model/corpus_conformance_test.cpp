@@ -160,7 +160,7 @@ const std::vector<CorpusCase> kCorpusCases = {
      Expect::Clean,
      "",
      kPrac},
-    {"pracmln/hmm/mlns/alternative.mln", {}, Expect::Unsupported, "existential-unique", kPrac},
+    {"pracmln/hmm/mlns/alternative.mln", {}, Expect::Unsupported, "pracmln variable", kPrac},
     {"pracmln/hmm/mlns/hmm.mln", {}, Expect::Unsupported, "Python expressions", kPrac},
     {"pracmln/meals/mlns/meals_any_for.mln",
      {"pracmln/meals/dbs/query1.db", "pracmln/meals/dbs/query2.db"},
@@ -170,12 +170,12 @@ const std::vector<CorpusCase> kCorpusCases = {
     {"pracmln/object-recognition/mlns/learnt.cll.scenes-new-object-detection.mln",
      {},
      Expect::Unsupported,
-     "existential-unique",
+     "pracmln variable",
      kPrac},
     {"pracmln/object-recognition/mlns/object-detection.mln",
      {},
      Expect::Unsupported,
-     "#unique",
+     "pracmln variable",
      kPrac},
     {"pracmln/smokers/mlns/learnt.bpll.smoking-train-pybpll.smoking-train-smoking.mln",
      {},
@@ -205,8 +205,8 @@ const std::vector<CorpusCase> kCorpusCases = {
      kPrac},
     {"pracmln/vegetarians/mlns/vegetarian-motivation-probconstraints.mln",
      {},
-     Expect::Unsupported,
-     "#fixweight",
+     Expect::Clean,
+     "",
      kPrac},
     {"pracmln/vegetarians/mlns/vegetarian-motivation-probconstraints2.mln",
      {},
@@ -346,7 +346,11 @@ TEST_P(Corpus, ChecksAsListed) {
   ASSERT_NE(first, nullptr);
   EXPECT_TRUE(first->loc.valid()) << text;
   if (c.expect == Expect::Unsupported) {
-    EXPECT_NE(first->message.find("not supported yet"), std::string::npos) << text;
+    // Not supported yet, or another system's construct whose message names the dialect to use.
+    const std::string& m = first->message;
+    EXPECT_TRUE(m.find("not supported yet") != std::string::npos ||
+                m.find("--dialect") != std::string::npos)
+        << text;
   }
   EXPECT_NE(first->message.find(c.reason), std::string::npos) << text;
 }

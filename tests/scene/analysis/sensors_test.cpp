@@ -94,7 +94,7 @@ TEST(SensorLikelihood, RobustBoundsTheCostOfAnOutlier) {
       Likelihood(clean, r).object_log_likelihood(0, truth) - rl.object_log_likelihood(0, truth);
   EXPECT_NEAR(g_cost, 80.0 * 80.0 / 2, 1e-6);
   // Robust: log((0.9 N(0) + 0.1 / (640 480)) / (0.1 / (640 480))) at most.
-  EXPECT_LT(r_cost, std::log(0.9 / (2 * std::numbers::pi) * 640 * 480 / 0.1) + 1e-6);
+  EXPECT_LT(r_cost, std::log1p(0.9 / (2 * std::numbers::pi) * 640 * 480 / 0.1) + 1e-6);
   EXPECT_GT(r_cost, 0);
   // The outlier's inlier weight is about 0, the others' about 1.
   const Eigen::VectorXd w = rl.inlier_weights(0, truth);

@@ -401,7 +401,10 @@ TEST(BopImport, EleGo9SampleFromTheLowestObject) {
 std::vector<std::string> variants() {
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(kData))
-    if (e.is_directory() && e.path().filename() != "base") out.push_back(e.path().filename());
+    // base: the well-formed scene; elego9 and results: the import-bop --results data.
+    if (e.is_directory() && e.path().filename() != "base" && e.path().filename() != "elego9" &&
+        e.path().filename() != "results")
+      out.push_back(e.path().filename());
   std::sort(out.begin(), out.end());
   return out;
 }
