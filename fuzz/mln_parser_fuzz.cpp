@@ -24,7 +24,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       ParseOptions o2;
       o2.dialect = again;
       auto reparsed = parse_mln_text(ksmc::fuzz::kFuzzName, printed, s2, d2, o2);
-      ksmc::fuzz::check(reparsed.has_value() && !d2.has_errors() && d2.warning_count() == 0);
+      ksmc::fuzz::check(reparsed.has_value());
+      // The printed file reads back the same in its own dialect; in the other one too, unless it
+      // uses a construct of its own dialect only (pracmln '?x', '#unique', ...), which is an error.
+      if (again != dialect && d2.has_errors()) continue;
+      ksmc::fuzz::check(!d2.has_errors() && d2.warning_count() == 0);
       ksmc::fuzz::check(*reparsed == *file);
     }
   }
