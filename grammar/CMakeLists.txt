@@ -6,6 +6,7 @@ add_library(ksmc_grammar
   scan.cpp
   mln_parser.cpp
   db_parser.cpp
+  db_simple_line.cpp
   print.cpp
   dialect.cpp
   dialect_syntax.cpp

@@ -11,6 +11,7 @@
 
 #include <set>
 
+#include "grammar/db_simple_line.hpp"
 #include "grammar/parse.hpp"
 #include "grammar/scan.hpp"
 #include "grammar/x3/grammar.hpp"
@@ -51,7 +52,11 @@ std::optional<ast::DbFile> parse_db_text(const std::string& name, std::string te
   ast::DbFile out;
   out.databases.emplace_back();
   out.databases.back().loc = sources.locate(file, 0);
-  for (StatementRange r : detail::split_db_statements(blanked)) {
+  const std::vector<StatementRange> ranges = detail::split_db_statements(blanked);
+  // One atom a statement, nearly always: reserving once saves moving every atom parsed so far
+  // on each growth (an atom is about 200 bytes; 40 % of reading a large .db went there).
+  out.databases.back().atoms.reserve(ranges.size());
+  for (StatementRange r : ranges) {
     if (is_separator(blanked, r)) {
       out.databases.emplace_back();
       out.databases.back().loc = sources.locate(file, r.begin);
@@ -63,6 +68,9 @@ std::optional<ast::DbFile> parse_db_text(const std::string& name, std::string te
     }
     const char* first = blanked.data() + r.begin;
     const char* last = blanked.data() + r.end;
+    ast::Database& current = out.databases.back();
+    if (detail::parse_simple_evidence(pc, first, last, current.atoms.emplace_back())) continue;
+    current.atoms.pop_back();
     try {
       detail::DbLine line;
       if (!detail::parse_db_line(pc, first, last, line)) {

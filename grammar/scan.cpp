@@ -165,7 +165,7 @@ std::string blank_comments(std::string_view text, std::vector<ScanError>& errors
     if (c == '"') quoted = !quoted;
     // A UTF-8 byte order mark (U+FEFF) outside a string is white space, wherever it is (a
     // fuzzer finding: one inside the file became part of the next identifier).
-    if (!quoted && out.compare(i, 3, "\xEF\xBB\xBF") == 0) {
+    if (!quoted && c == '\xEF' && out.compare(i, 3, "\xEF\xBB\xBF") == 0) {
       out.replace(i, 3, "   ");
       i += 3;
       continue;

@@ -1,6 +1,8 @@
 #include "engine/ground/atom_table.hpp"
 
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -102,7 +104,10 @@ AtomTable::AtomTable(const ModelAtoms& atoms, std::vector<std::uint8_t> closed_w
     const PredId pid = make_id<PredId>(p);
     const std::uint64_t n = atoms.num_atoms(pid);
     if (!atoms.overflows(pid) && n > 0 && n <= kDenseLimit && n <= budget) {
-      stores_[p].dense.assign(n, kStateDefault);
+      static_assert(kStateDefault == 0, "dense stores are zero-initialised by calloc");
+      auto* mem = static_cast<std::uint32_t*>(std::calloc(n, sizeof(std::uint32_t)));
+      if (mem == nullptr) throw std::bad_alloc();
+      stores_[p].dense.reset(mem);
       budget -= n;
     }
   }

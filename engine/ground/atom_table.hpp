@@ -6,6 +6,8 @@
 /// false, of an open-world one "unknown, not yet in the network".
 
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -71,13 +73,13 @@ class AtomTable {
 
   [[nodiscard]] std::uint32_t get(PredId p, std::uint64_t key) const {
     const Store& s = stores_[index(p)];
-    if (!s.dense.empty()) return s.dense[key];
+    if (s.dense) return s.dense[key];
     auto it = s.sparse.find(key);
     return it == s.sparse.end() ? kStateDefault : it->second;
   }
   void set(PredId p, std::uint64_t key, std::uint32_t state) {
     Store& s = stores_[index(p)];
-    if (!s.dense.empty()) {
+    if (s.dense) {
       s.dense[key] = state;
     } else if (state == kStateDefault) {
       s.sparse.erase(key);
@@ -99,8 +101,14 @@ class AtomTable {
   void add_explicit(PredId p, std::uint64_t key) { explicit_[index(p)].push_back(key); }
 
  private:
+  // Dense states come from calloc: kStateDefault is 0, and the kernel's zero pages are only
+  // touched where evidence or grounding writes (a 2,000-person Friends table is 16 MB of which
+  // a few pages are used; filling it took a quarter of the grounding time).
+  struct FreeDeleter {
+    void operator()(std::uint32_t* p) const { std::free(p); }
+  };
   struct Store {
-    std::vector<std::uint32_t> dense;
+    std::unique_ptr<std::uint32_t[], FreeDeleter> dense;
     std::unordered_map<std::uint64_t, std::uint32_t> sparse;
   };
   const ModelAtoms* atoms_;

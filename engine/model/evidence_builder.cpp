@@ -2,6 +2,7 @@
 // against the declarations, constants into domains, contradictions reported.
 #include <cctype>
 #include <map>
+#include <unordered_map>
 
 #include "engine/model/builder_internal.hpp"
 #include "fmt/format.h"
@@ -39,6 +40,28 @@ EvidenceAtom::Truth truth_of(ast::EvidenceAtom::Truth t) {
   return EvidenceAtom::Truth::Unknown;
 }
 
+/// An evidence atom's identity, (predicate, arguments), as a hash-map key.
+struct AtomKey {
+  std::uint32_t pred;
+  std::vector<ConstId> args;
+  friend bool operator==(const AtomKey&, const AtomKey&) = default;
+};
+struct AtomKeyHash {
+  std::size_t operator()(const AtomKey& k) const {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull ^ k.pred;
+    for (ConstId c : k.args) h = (h ^ index(c)) * 0x100000001B3ull;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+std::string atom_text_of(const BuildContext& ctx, const PredicateInfo& info,
+                         const std::vector<ConstId>& args) {
+  std::vector<std::string> names;
+  names.reserve(args.size());
+  for (ConstId c : args) names.push_back(ctx.model.constants.name(c));
+  return atom_text(info.name, names);
+}
+
 /// `!`/`?` arguments: at most one true atom per block (the other arguments fixed). Two true
 /// atoms in one block contradict the declaration.
 bool check_mutex(BuildContext& ctx, const Database& db) {
@@ -59,11 +82,7 @@ bool check_mutex(BuildContext& ctx, const Database& db) {
       auto [it, fresh] = block_of.emplace(std::make_pair(index(a.pred), key), i);
       if (fresh) continue;
       const EvidenceAtom& prev = db.atoms[it->second];
-      auto text = [&](const EvidenceAtom& e) {
-        std::vector<std::string> names;
-        for (ConstId c : e.args) names.push_back(ctx.model.constants.name(c));
-        return atom_text(info.name, names);
-      };
+      auto text = [&](const EvidenceAtom& e) { return atom_text_of(ctx, info, e.args); };
       Diagnostic& d = ctx.diags().error(
           a.loc, fmt::format("{} and {} are both true, but '{}' allows one true atom per block",
                              text(a), text(prev), signature_text(ctx.model, info)));
@@ -79,6 +98,7 @@ bool check_mutex(BuildContext& ctx, const Database& db) {
 std::optional<Database> build_database(BuildContext& ctx, const ast::Database& db) {
   Database out;
   out.loc = db.loc;
+  out.atoms.reserve(db.atoms.size());
   bool ok = true;
   for (const ast::DomainDecl& d : db.domains) add_domain(ctx, d);
 
@@ -86,7 +106,8 @@ std::optional<Database> build_database(BuildContext& ctx, const ast::Database& d
   std::vector<bool> only_false(ctx.model.predicates.size(), true);
   std::vector<bool> seen(ctx.model.predicates.size(), false);
   // (pred, args) -> index into out.atoms, for contradictions.
-  std::map<std::pair<std::uint32_t, std::vector<ConstId>>, std::size_t> index_of;
+  std::unordered_map<AtomKey, std::size_t, AtomKeyHash> index_of;
+  index_of.reserve(db.atoms.size());
 
   for (const ast::EvidenceAtom& given : db.atoms) {
     auto p = ctx.lookup_predicate(given.predicate, given.loc,
@@ -133,7 +154,7 @@ std::optional<Database> build_database(BuildContext& ctx, const ast::Database& d
     atom.pred = *p;
     atom.loc = a.loc;
     bool args_ok = true;
-    std::vector<std::string> names;
+    atom.args.reserve(a.args.size());
     for (std::size_t i = 0; i < a.args.size(); ++i) {
       const ast::Term& t = a.args[i];
       // The .db grammar reads identifiers of any case as constants (pracmln's PRAC grammar has
@@ -161,7 +182,6 @@ std::optional<Database> build_database(BuildContext& ctx, const ast::Database& d
       ConstId c = ctx.model.constants.intern(t.name);
       if (!ctx.add_constant(info.arg_types[i], c, t.loc)) args_ok = false;
       atom.args.push_back(c);
-      names.push_back(t.name);
     }
     if (!args_ok) {
       ok = false;
@@ -185,13 +205,12 @@ std::optional<Database> build_database(BuildContext& ctx, const ast::Database& d
         atom.soft_probability = a.probability;
       }
     }
-    auto key = std::make_pair(index(*p), atom.args);
-    auto [it, fresh] = index_of.emplace(key, out.atoms.size());
+    auto [it, fresh] = index_of.emplace(AtomKey{index(*p), atom.args}, out.atoms.size());
     if (!fresh) {
       const EvidenceAtom& prev = out.atoms[it->second];
       if (prev.truth == atom.truth && prev.soft_probability == atom.soft_probability) continue;
       Diagnostic& d = ctx.diags().error(
-          a.loc, fmt::format("atom {} is given as {} and as {}", atom_text(info.name, names),
+          a.loc, fmt::format("atom {} is given as {} and as {}", atom_text_of(ctx, info, atom.args),
                              describe(atom), describe(prev)));
       d.notes.push_back({prev.loc, fmt::format("given as {} here", describe(prev))});
       ok = false;

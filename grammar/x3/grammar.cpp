@@ -3,6 +3,7 @@
 
 #include "grammar/x3/grammar.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <string_view>
 
@@ -166,12 +167,17 @@ bool parse_weight_prefix(const ParseContext& ctx, const char* first, const char*
 
 bool parse_db_line(const ParseContext& ctx, const char* first, const char* last, DbLine& out) {
   out = DbLine{};
-  if (run(ctx, first, last, x3g::domain, out.domain)) {
-    out.kind = DbLine::Kind::Domain;
-    return true;
+  // Domains and mappings both need a '=' before any point where they could report an error, so
+  // a line without one (nearly every line of a large .db) goes straight to the evidence rule.
+  if (std::find(first, last, '=') != last) {
+    if (run(ctx, first, last, x3g::domain, out.domain)) {
+      out.kind = DbLine::Kind::Domain;
+      return true;
+    }
+    out.kind = DbLine::Kind::Atom;
+    if (run(ctx, first, last, x3g::mapping, out.atom)) return true;
   }
   out.kind = DbLine::Kind::Atom;
-  if (run(ctx, first, last, x3g::mapping, out.atom)) return true;
   return run(ctx, first, last, x3g::evidence, out.atom);
 }
 

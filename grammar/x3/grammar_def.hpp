@@ -671,27 +671,17 @@ auto const set_evidence = [](auto& ctx) {
 auto const end_line_def = x3::eoi;
 auto const close_atom_def = rparen >> -x3::lit('.');
 /// Zero-argument evidence `Rain`, `!Rain()`, `0.7 Rain`.
-auto const set_zero_evidence = [](auto& ctx) {
-  auto& a = _attr(ctx);
-  ast::EvidenceAtom e;
-  e.loc = pctx(ctx).loc(at_c<0>(a));
-  if (at_c<1>(a)) {
-    e.soft = true;
-    e.probability = *at_c<1>(a);
-  }
-  if (at_c<2>(a)) {
-    e.truth =
-        *at_c<2>(a) == '!' ? ast::EvidenceAtom::Truth::False : ast::EvidenceAtom::Truth::Unknown;
-  }
-  e.predicate = std::move(at_c<3>(a));
-  _val(ctx) = std::move(e);
-};
-auto const evidence_def = ((pos >> -weight_number >> -x3::char_("!?") >> ident >> '(' >> ')' >>
-                            -x3::lit('.') >> x3::eoi)[set_zero_evidence]) |
-                          ((pos >> -weight_number >> -x3::char_("!?") >> ident >> '(') >
-                           const_list > close_atom > end_line)[set_evidence] |
-                          (pos >> -weight_number >> -x3::char_("!?") >> ident >> -x3::lit('.') >>
-                           x3::eoi)[set_zero_evidence];
+/// After the predicate name: `(A, B)`, `()` (both with an optional '.') or nothing (a
+/// zero-argument atom, optional '.'). One rule, so the name is read once.
+x3::rule<struct evidence_args_, std::vector<ast::Term>> const evidence_args = "a constant";
+auto const evidence_args_def =
+    (x3::lit(')') >> x3::attr(std::vector<ast::Term>{}) >> -x3::lit('.')) |
+    (const_list > close_atom);
+x3::rule<struct evidence_tail_, std::vector<ast::Term>> const evidence_tail = "'('";
+auto const evidence_tail_def =
+    ('(' > evidence_args) | (-x3::lit('.') >> x3::attr(std::vector<ast::Term>{}));
+auto const evidence_def = ((pos >> -weight_number >> -x3::char_("!?") >> ident >> evidence_tail) >
+                           end_line)[set_evidence];
 
 auto const set_mapping = [](auto& ctx) {
   auto& a = _attr(ctx);
@@ -736,6 +726,7 @@ BOOST_SPIRIT_DEFINE(term_list, const_list, args, andor_op, ident, quoted, number
                     variable, quantified, paren, zero_atom, unary, chain_step, chain, imp, formula,
                     factor, product_step, product, expr_step, expr, weight_part, end_formula,
                     formula_decl, domain_body, domain, function_decl, arg_decl, predicate_decl,
-                    evidence, end_line, close_atom, mapping, query_item, end_query, query_list)
+                    evidence, evidence_args, evidence_tail, end_line, close_atom, mapping,
+                    query_item, end_query, query_list)
 
 }  // namespace ksmc::grammar::detail::x3g

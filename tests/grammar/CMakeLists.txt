@@ -6,3 +6,4 @@ ksmc_add_test(grammar_db_parser_test SOURCES db_parser_test.cpp LIBS ksmc::gramm
 ksmc_add_test(grammar_print_test SOURCES print_test.cpp LIBS ksmc::grammar)
 ksmc_add_test(grammar_corpus_test SOURCES corpus_test.cpp LIBS ksmc::grammar)
 ksmc_add_test(grammar_dialect_test SOURCES dialect_test.cpp LIBS ksmc::grammar)
+ksmc_add_test(grammar_db_simple_line_test SOURCES db_simple_line_test.cpp LIBS ksmc::grammar)
