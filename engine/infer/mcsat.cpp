@@ -61,7 +61,8 @@ class McSatChain final : public Chain {
     init_hard_satisfying(sat_, net, rng_, plan.atoms, plan.features, plan.propagation, init);
     // Atoms fixed by propagation keep their value in every sample.
     for (std::uint32_t a : plan.atoms) cur_[a] = sat_.value(a) ? 1.0 : 0.0;
-    if (rao_blackwell_) {
+    plain_conditionals_ = rao_blackwell_ && !gibbs_sweep_ && plain_atoms_in_single_clauses(net);
+    if (rao_blackwell_ && !plain_conditionals_) {
       world_ = std::make_unique<WorldState>(net);
       world_->assign(sat_.values());
     }
@@ -89,6 +90,18 @@ class McSatChain final : public Chain {
     sat_.sample(rng_, params_, plan_->movable);
     if (!rao_blackwell_) {
       for (std::uint32_t a : plan_->movable) cur_[a] = sat_.value(a) ? 1.0 : 0.0;
+      return;
+    }
+    if (plain_conditionals_) {
+      // Every variable an atom whose features are single clauses: the conditionals come
+      // straight from the SampleSAT state (the same values as through a WorldState).
+      for (const Variable& v : plan_->variables) {
+        double ds = 0;
+        std::int64_t dh = 0;
+        sat_.single_clause_delta(v.id, clause_weight_, ds, dh);
+        const double p_flip = dh > 0 ? 0.0 : dh < 0 ? 1.0 : 1.0 / (1.0 + std::exp(-ds));
+        cur_[v.id] = sat_.value(v.id) ? 1.0 - p_flip : p_flip;
+      }
       return;
     }
     WorldState& w = *world_;
@@ -137,6 +150,25 @@ class McSatChain final : public Chain {
     if (gibbs_sweep_) soft_group_moves(w);
   }
 
+  // Whether every sampling variable is a plain atom (no block, no tie group) occurring only in
+  // single-clause features; fills clause_weight_ when so.
+  bool plain_atoms_in_single_clauses(const GroundNetwork& net) {
+    std::vector<std::uint8_t> single(net.num_clauses(), 0);
+    std::vector<double> weight(net.num_clauses(), 0.0);
+    for (std::size_t f = 0; f < net.num_features(); ++f) {
+      const GroundFeature& feat = net.feature(f);
+      for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) {
+        single[c] = feat.clause_end - feat.clause_begin == 1 ? 1 : 0;
+        weight[c] = feat.hard ? -1.0 : feat.weight;
+      }
+    }
+    for (const Variable& v : plan_->variables) {
+      if (v.is_block || v.is_group || !sat_.only_in(v.id, single)) return false;
+    }
+    clause_weight_ = std::move(weight);
+    return true;
+  }
+
   // Gibbs block moves over the soft-tied groups (plan.soft_ties), after the sweep.
   void soft_group_moves(WorldState& w) {
     for (std::uint32_t g = 0; g < plan_->soft_ties.size(); ++g) {
@@ -170,6 +202,8 @@ class McSatChain final : public Chain {
   SampleSatParams params_;
   bool rao_blackwell_;
   bool gibbs_sweep_;
+  bool plain_conditionals_ = false;
+  std::vector<double> clause_weight_;  // with plain_conditionals_: weight per clause, -1 hard
   std::unique_ptr<WorldState> world_;  // the sample with feature-level counts, for conditionals
   std::vector<MirrorPair> pairs_;
   std::unique_ptr<SliceTies> slice_ties_;

@@ -62,6 +62,37 @@ class SatState {
   [[nodiscard]] bool active(std::uint32_t c) const { return (cs_[c] & kActive) != 0; }
   /// Flips one atom outside any move (the caller keeps blocks consistent).
   void toggle(std::uint32_t atom) { flip(atom); }
+
+  /// For an atom whose every feature is a single clause: the change of the satisfied soft
+  /// weight (`dscore`) and of the violated hard clauses (`dhard`) that flipping it would make,
+  /// from this state's true-literal counts. `clause_weight` holds each clause's feature weight,
+  /// or -1 for hard ones (soft weights are >= 0). The same sums, in the same order, as
+  /// WorldState::flip_delta, without keeping a WorldState in step.
+  void single_clause_delta(std::uint32_t atom, std::span<const double> clause_weight,
+                           double& dscore, std::int64_t& dhard) const {
+    const bool now = values_[atom] == 0;
+    dscore = 0;
+    dhard = 0;
+    for (const Occ& o : occ(atom)) {
+      const std::uint32_t before = cs_[o.clause] & ~kActive;
+      const std::uint32_t after = before + (now ? o.npos : o.nneg) - (now ? o.nneg : o.npos);
+      if ((before > 0) == (after > 0)) continue;
+      const double w = clause_weight[o.clause];
+      const bool will = after > 0;
+      if (w < 0) {
+        dhard += will ? -1 : 1;
+      } else {
+        dscore += will ? w : -w;
+      }
+    }
+  }
+  /// True when every clause `atom` occurs in has `single[clause] != 0`.
+  [[nodiscard]] bool only_in(std::uint32_t atom, std::span<const std::uint8_t> single) const {
+    for (const Occ& o : occ(atom)) {
+      if (single[o.clause] == 0) return false;
+    }
+    return true;
+  }
   [[nodiscard]] std::size_t num_false_active() const { return unsat_.size(); }
 
   /// Random state on `atoms` that agrees with `fixed` (HardPropagation values: 0 open, 1 false,
