@@ -39,7 +39,10 @@ class McSatChain final : public Chain {
       } else if (feat.weight > 0) {
         soft_.push_back({feat.clause_begin, feat.clause_end});
         // A satisfied feature is enforced with probability 1 - e^{-w} (the slice of Table 1).
-        select_.push_back(-std::expm1(-feat.weight));
+        // Compared with the top 53 bits of a draw, as Rng::uniform() < p would be (x < p * 2^53
+        // for an integer x is x < ceil(p * 2^53)), without converting the draw.
+        select_.push_back(
+            static_cast<std::uint64_t>(std::ceil(-std::expm1(-feat.weight) * 0x1.0p53)));
       }
     }
     params_.walksat_probability = options.walksat_probability;
@@ -78,7 +81,7 @@ class McSatChain final : public Chain {
       // Draw first so the random stream does not depend on the state's satisfaction pattern
       // in an order-sensitive way; then enforce only satisfied features.
       const auto [begin, end] = soft_[i];
-      if (rng_.uniform() < select_[i] && sat_.clauses_satisfied(begin, end)) {
+      if ((rng_.next() >> 11) < select_[i] && sat_.clauses_satisfied(begin, end)) {
         sat_.activate_clauses(begin, end);
       }
     }
@@ -198,7 +201,7 @@ class McSatChain final : public Chain {
   std::vector<double> cur_;
   std::vector<std::uint32_t> hard_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> soft_;  // clause ranges of soft features
-  std::vector<double> select_;
+  std::vector<std::uint64_t> select_;  // per soft feature: ceil((1 - e^{-w}) * 2^53)
   SampleSatParams params_;
   bool rao_blackwell_;
   bool gibbs_sweep_;

@@ -77,18 +77,6 @@ void SatState::activate_feature(std::uint32_t f) {
   activate_clauses(feat.clause_begin, feat.clause_end);
 }
 
-void SatState::activate_clauses(std::uint32_t begin, std::uint32_t end) {
-  for (std::uint32_t c = begin; c < end; ++c) {
-    if ((cs_[c] & kActive) != 0) continue;
-    cs_[c] |= kActive;
-    active_list_.push_back(c);
-    if (cs_[c] == kActive) {
-      unsat_pos_[c] = static_cast<std::uint32_t>(unsat_.size());
-      unsat_.push_back(c);
-    }
-  }
-}
-
 void SatState::flip(std::uint32_t atom) {
   const bool now = values_[atom] == 0;
   values_[atom] = now ? 1 : 0;

@@ -58,7 +58,17 @@ class SatState {
     }
     return true;
   }
-  void activate_clauses(std::uint32_t begin, std::uint32_t end);
+  void activate_clauses(std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t c = begin; c < end; ++c) {
+      if ((cs_[c] & kActive) != 0) continue;
+      cs_[c] |= kActive;
+      active_list_.push_back(c);
+      if (cs_[c] == kActive) {
+        unsat_pos_[c] = static_cast<std::uint32_t>(unsat_.size());
+        unsat_.push_back(c);
+      }
+    }
+  }
   [[nodiscard]] bool active(std::uint32_t c) const { return (cs_[c] & kActive) != 0; }
   /// Flips one atom outside any move (the caller keeps blocks consistent).
   void toggle(std::uint32_t atom) { flip(atom); }
