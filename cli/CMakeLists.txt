@@ -21,6 +21,7 @@ add_library(ksmc_cli STATIC
   load.cpp
   dialect_option.cpp
   ground_setup.cpp
+  grounding_flags.cpp
   alchemy_flags.cpp
   run_app.cpp
   check_command.cpp

@@ -2,13 +2,12 @@
 // ground the model against the evidence; print statistics (atoms by kind, features and clauses
 // per formula, components, time and memory per phase) or dump the network.
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <iostream>
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "cli/dialect_option.hpp"
 #include "cli/ground_setup.hpp"
+#include "cli/grounding_flags.hpp"
 #include "cli/load.hpp"
 #include "engine/ground/dump.hpp"
 #include "engine/ground/grounder.hpp"
@@ -22,27 +21,15 @@ namespace ksmc::cli {
 namespace {
 
 struct GroundArgs {
-  std::string model;
-  std::vector<std::string> evidence;
-  std::vector<std::string> query;
-  std::vector<std::string> query_files;
+  GroundingFlags in;
   bool stats = false;
   std::string dump;
-  std::string weight_split = "formula";
-  std::vector<std::string> cw, ow;
-  std::uint64_t max_ground = engine::GroundOptions{}.max_ground;
-  bool no_unconstrained_query = false;
-  std::string dialect;  ///< empty: detected from the model
   std::string output;
   double max_seconds = 0;
   WarningFlags warnings;
 };
 
 constexpr const char* kCommand = "ksmc ground";
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 double peak_mb() {
   struct rusage ru {};
@@ -92,35 +79,11 @@ int run_ground(const GroundArgs& args) {
   const TimeBound bound(args.max_seconds);
   grammar::SourceManager sources;
   grammar::Diagnostics diags(args.warnings.options());
-  const auto fail = [&] {
-    print_diagnostics(diags, sources, kCommand);
-    return kBadInput;
-  };
-  LoadRequest request;
-  request.model_path = args.model;
-  request.evidence_paths = args.evidence;
-  request.parse.dialect = resolve_dialect(kCommand, args.dialect, args.model);
-  request.build.dialect = request.parse.dialect;
-  auto loaded = load_model(request, sources, diags);
-  if (!loaded) return fail();
-  if (interrupt_flag()->load()) return report_interrupted(kCommand, "reading the model");
-  const double t_parse = loaded->parse_seconds;
-  const double t_model = loaded->build_seconds;
-  const auto t1 = std::chrono::steady_clock::now();
-  GroundSetupRequest setup_request;
-  setup_request.evidence_paths = args.evidence;
-  setup_request.query = args.query;
-  setup_request.query_files = args.query_files;
-  setup_request.weight_split_clauses = args.weight_split == "clauses";
-  setup_request.closed_world = args.cw;
-  setup_request.open_world = args.ow;
-  setup_request.max_ground = args.max_ground;
-  setup_request.cancel = interrupt_flag();
-  setup_request.deadline = bound.deadline();
-  auto setup = prepare_grounding(std::move(*loaded), setup_request, sources, diags);
-  if (!setup) return fail();
-  setup->options.include_unconstrained_query_atoms = !args.no_unconstrained_query;
-  const double t_build = t_model + seconds_since(t1);
+  PreparedGrounding prepared = load_and_prepare(kCommand, args.in, bound, sources, diags);
+  if (!prepared.setup) return prepared.exit_code;
+  auto& setup = prepared.setup;
+  const double t_parse = prepared.parse_seconds;
+  const double t_build = prepared.build_seconds;
   const engine::Model& model = setup->model;
 
   std::optional<engine::GroundNetwork> net;
@@ -157,32 +120,12 @@ void add_ground_command(CLI::App& app, Runner& run) {
   auto args = std::make_shared<GroundArgs>();
   auto* cmd = app.add_subcommand(
       "ground", "Ground a model against evidence; print statistics or dump the network");
-  cmd->add_option("model", args->model, "The .mln file")->required();
-  cmd->add_option("-e,--evidence", args->evidence,
-                  "Evidence .db file (repeatable, or comma-separated as in Alchemy)")
-      ->delimiter(',');
-  cmd->add_option("-q,--query", args->query,
-                  "Query predicates and atoms, e.g. 'Smokes,Friends(Anna,x)' (repeatable)");
-  cmd->add_option("--query-file", args->query_files,
-                  "File of query atoms or predicates, one or more a line (repeatable)");
+  add_input_options(*cmd, args->in, "The .mln file");
   cmd->add_flag("--stats", args->stats,
                 "Print statistics also with --dump (to stderr when the dump goes to stdout)");
   cmd->add_option("--dump", args->dump, "Write the ground network: text or wcnf")
       ->check(CLI::IsMember({"text", "wcnf"}));
-  cmd->add_option("--weight-split", args->weight_split,
-                  "formula: one feature per ground formula (default); clauses: Alchemy's "
-                  "semantics, the weight divided among the formula's CNF clauses")
-      ->check(CLI::IsMember({"formula", "clauses"}))
-      ->capture_default_str();
-  cmd->add_option("--cw", args->cw, "Closed-world predicates (comma-separated)")->delimiter(',');
-  cmd->add_option("--ow", args->ow, "Open-world predicates (comma-separated)")->delimiter(',');
-  cmd->add_option("--max-ground", args->max_ground,
-                  "Stop with an error when a formula would have more candidate groundings")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_flag("--no-unconstrained-query", args->no_unconstrained_query,
-                "Leave out query atoms that are in no ground formula and no block");
-  add_dialect_option(*cmd, args->dialect);
+  add_grounding_options(*cmd, args->in);
   cmd->add_option("-o,--output", args->output, "Write the output to FILE (atomically)");
   add_max_seconds_option(*cmd, args->max_seconds,
                          "past it grounding stops with an error saying how far it got");

@@ -18,8 +18,8 @@
 #include <mutex>
 
 #include "cli/commands.hpp"
-#include "cli/dialect_option.hpp"
 #include "cli/ground_setup.hpp"
+#include "cli/grounding_flags.hpp"
 #include "cli/infer_output.hpp"
 #include "cli/load.hpp"
 #include "engine/ground/grounder.hpp"
@@ -33,10 +33,7 @@ namespace {
 constexpr const char* kCommand = "ksmc infer";
 
 struct InferArgs {
-  std::string model;
-  std::vector<std::string> evidence;
-  std::vector<std::string> query;
-  std::vector<std::string> query_files;
+  GroundingFlags in;
   std::string method = "mcsat";
   engine::SamplerOptions sampler = [] {
     engine::SamplerOptions o;
@@ -54,11 +51,6 @@ struct InferArgs {
   std::string format = "text";
   int precision = 6;
   std::string output;
-  std::string weight_split = "formula";
-  std::vector<std::string> cw, ow;
-  std::string dialect;  ///< empty: detected from the model
-  std::uint64_t max_ground = engine::GroundOptions{}.max_ground;
-  bool no_unconstrained_query = false;
   WarningFlags warnings;
 };
 
@@ -191,27 +183,9 @@ int run_infer(const InferArgs& args) {
     print_diagnostics(diags, sources, kCommand);
     return kBadInput;
   };
-  LoadRequest request;
-  request.model_path = args.model;
-  request.evidence_paths = args.evidence;
-  request.parse.dialect = resolve_dialect(kCommand, args.dialect, args.model);
-  request.build.dialect = request.parse.dialect;
-  auto loaded = load_model(request, sources, diags);
-  if (!loaded) return fail();
-  if (interrupt_flag()->load()) return report_interrupted(kCommand, "reading the model");
-  GroundSetupRequest setup_request;
-  setup_request.evidence_paths = args.evidence;
-  setup_request.query = args.query;
-  setup_request.query_files = args.query_files;
-  setup_request.weight_split_clauses = args.weight_split == "clauses";
-  setup_request.closed_world = args.cw;
-  setup_request.open_world = args.ow;
-  setup_request.max_ground = args.max_ground;
-  setup_request.cancel = interrupt_flag();
-  setup_request.deadline = bound.deadline();
-  auto setup = prepare_grounding(std::move(*loaded), setup_request, sources, diags);
-  if (!setup) return fail();
-  setup->options.include_unconstrained_query_atoms = !args.no_unconstrained_query;
+  PreparedGrounding prepared = load_and_prepare(kCommand, args.in, bound, sources, diags);
+  if (!prepared.setup) return prepared.exit_code;
+  auto& setup = prepared.setup;
   if (args.map_exact && args.method != "map") {
     print_error(kCommand, "--exact needs --method map (for exact marginals use --method exact)");
     return kBadInput;
@@ -364,14 +338,7 @@ void add_infer_command(CLI::App& app, Runner& run) {
   auto args = std::make_shared<InferArgs>();
   auto* cmd = app.add_subcommand(
       "infer", "Marginals of query atoms (MC-SAT by default) or a MAP state of a model");
-  cmd->add_option("model", args->model, "The .mln file (Alchemy: -i)")->required();
-  cmd->add_option("-e,--evidence", args->evidence,
-                  "Evidence .db file (repeatable, or comma-separated as in Alchemy)")
-      ->delimiter(',');
-  cmd->add_option("-q,--query", args->query,
-                  "Query predicates and atoms, e.g. 'Smokes,Friends(Anna,x)' (repeatable)");
-  cmd->add_option("--query-file", args->query_files,
-                  "File of query atoms or predicates, one or more a line (repeatable)");
+  add_input_options(*cmd, args->in, "The .mln file (Alchemy: -i)");
   cmd->add_option("--method", args->method,
                   "exact (enumeration per component), mcsat (default), gibbs, or map "
                   "(MaxWalkSAT); Alchemy: -ms, -p, -m")
@@ -451,20 +418,7 @@ void add_infer_command(CLI::App& app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("-o,--output", args->output,
                   "Write the results to FILE (atomically; Alchemy: -r)");
-  cmd->add_option("--weight-split", args->weight_split,
-                  "formula: one feature per ground formula (default); clauses: Alchemy's "
-                  "semantics, the weight divided among the formula's CNF clauses")
-      ->check(CLI::IsMember({"formula", "clauses"}))
-      ->capture_default_str();
-  cmd->add_option("--cw", args->cw, "Closed-world predicates (comma-separated)")->delimiter(',');
-  cmd->add_option("--ow", args->ow, "Open-world predicates (comma-separated)")->delimiter(',');
-  add_dialect_option(*cmd, args->dialect);
-  cmd->add_option("--max-ground", args->max_ground,
-                  "Stop with an error when a formula would have more candidate groundings")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_flag("--no-unconstrained-query", args->no_unconstrained_query,
-                "Leave out query atoms that are in no ground formula and no block");
+  add_grounding_options(*cmd, args->in);
   add_warning_flags(*cmd, args->warnings);
   cmd->callback([&run, args] { run = [args] { return run_infer(*args); }; });
 }

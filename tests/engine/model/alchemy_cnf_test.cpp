@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/model/normal_form.hpp"
+#include "tests/engine/model/formula_helpers.hpp"
 
 namespace ksmc::engine {
 namespace {
@@ -24,21 +25,8 @@ using Op = Formula::Op;
 struct Fixture {
   Model model;
   std::vector<Variable> vars;
-  Fixture() {
-    model.types.push_back(
-        TypeInfo{"t", {model.constants.intern("A"), model.constants.intern("B")}, {}});
-    model.type_index["t"] = make_id<TypeId>(0);
-    for (const char* name : {"a", "b", "c"}) add_pred(name, 1);
-    add_pred("d", 2);
+  Fixture() : model(test::small_model()) {
     for (const char* v : {"x", "y", "z"}) vars.push_back(Variable{v, make_id<TypeId>(0)});
-  }
-  void add_pred(const std::string& name, std::size_t arity) {
-    PredicateInfo p;
-    p.name = name;
-    p.arg_types.assign(arity, make_id<TypeId>(0));
-    p.arg_constraints.assign(arity, ArgConstraint::None);
-    model.predicate_index[name] = make_id<PredId>(model.predicates.size());
-    model.predicates.push_back(p);
   }
   /// The model with one formula, split.
   Model split(const Formula& f, double w, bool hard = false) const {
@@ -53,19 +41,8 @@ struct Fixture {
   }
 };
 
-Formula atom(std::uint32_t pred, std::vector<Term> terms) {
-  Formula f;
-  f.op = Op::Atom;
-  f.pred = make_id<PredId>(pred);
-  f.terms = std::move(terms);
-  return f;
-}
-Formula node(Op op, std::vector<Formula> children) {
-  Formula f;
-  f.op = op;
-  f.children = std::move(children);
-  return f;
-}
+using test::atom;
+using test::node;
 Formula quant(Op op, std::uint32_t var, Formula body) {
   Formula f = node(op, {std::move(body)});
   f.bound = {var};

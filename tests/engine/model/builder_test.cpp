@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "engine/model/normal_form.hpp"
-#include "tests/engine/model/ast_helpers.hpp"
+#include "tests/engine/model/build_helpers.hpp"
 
 namespace ksmc::engine {
 namespace {
@@ -14,33 +14,11 @@ namespace {
 using namespace ksmc::test;
 using K = grammar::ast::Formula::Kind;
 
-/// Each diagnostic as "L:C: error|warning: message", each note as "  L:C: note: message".
-std::vector<std::string> lines_of(const grammar::Diagnostics& diags) {
-  std::vector<std::string> out;
-  for (const auto& d : diags.sorted()) {
-    out.push_back(std::to_string(d.loc.line) + ":" + std::to_string(d.loc.col) +
-                  (d.severity == grammar::Severity::Error ? ": error: " : ": warning: ") +
-                  d.message);
-    for (const auto& n : d.notes) {
-      out.push_back("  " + std::to_string(n.loc.line) + ":" + std::to_string(n.loc.col) +
-                    ": note: " + n.message);
-    }
-  }
-  return out;
-}
-
-struct Result {
-  std::optional<BuiltModel> built;
-  std::vector<std::string> diags;
-};
+using Result = BuildResult;
 
 Result build(const MlnBuilder& m, std::vector<grammar::ast::DbFile> evidence = {},
              BuildOptions options = {}, grammar::WarningOptions warnings = {}) {
-  grammar::Diagnostics diags(warnings);
-  Result r;
-  r.built = build_model(m.file, evidence, diags, options);
-  r.diags = lines_of(diags);
-  return r;
+  return build_with(m, evidence, options, warnings);
 }
 
 /// The smokers model: person, Smokes/Cancer/Friends.

@@ -1,4 +1,5 @@
 #include "engine/model/normal_form.hpp"
+#include "tests/engine/model/formula_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,37 +15,13 @@ using Op = Formula::Op;
 struct Fixture {
   Model model;
   WeightedFormula wf;
-  Fixture() {
-    model.types.push_back(
-        TypeInfo{"t", {model.constants.intern("A"), model.constants.intern("B")}, {}});
-    model.type_index["t"] = make_id<TypeId>(0);
-    for (const char* name : {"a", "b", "c"}) add_pred(name, 1);
-    add_pred("d", 2);
+  Fixture() : model(test::small_model()) {
     wf.variables = {Variable{"x", make_id<TypeId>(0)}, Variable{"y", make_id<TypeId>(0)}};
-  }
-  void add_pred(const std::string& name, std::size_t arity) {
-    PredicateInfo p;
-    p.name = name;
-    p.arg_types.assign(arity, make_id<TypeId>(0));
-    p.arg_constraints.assign(arity, ArgConstraint::None);
-    model.predicate_index[name] = make_id<PredId>(model.predicates.size());
-    model.predicates.push_back(p);
   }
 };
 
-Formula atom(std::uint32_t pred, std::vector<Term> terms = {Term::var(0)}) {
-  Formula f;
-  f.op = Op::Atom;
-  f.pred = make_id<PredId>(pred);
-  f.terms = std::move(terms);
-  return f;
-}
-Formula node(Op op, std::vector<Formula> children) {
-  Formula f;
-  f.op = op;
-  f.children = std::move(children);
-  return f;
-}
+using test::atom;
+using test::node;
 Formula neg(Formula f) { return node(Op::Not, {std::move(f)}); }
 Formula quant(Op op, std::vector<std::uint32_t> vars, Formula body) {
   Formula f = node(op, {std::move(body)});
