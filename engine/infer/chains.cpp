@@ -24,6 +24,7 @@ constexpr std::uint32_t kMaxBatches = 40;
 constexpr std::uint64_t kMinCheckStep = 100;
 constexpr double kRoundSeconds = 0.02;     // chains meet about this often (progress, stop)
 constexpr double kProgressSeconds = 0.25;  // progress calls at most this often
+constexpr double kBurnInShare = 0.25;      // of a time bound, at most, for the burn-in
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -226,6 +227,10 @@ SamplingOutcome run_chains(const SamplerOptions& options, std::size_t num_atoms,
 
   std::vector<ChainRecord> records(nchains);
   std::atomic<bool> stop_time{false};
+  // A burn-in that would eat more than kBurnInShare of the time bound ends there, so a bounded
+  // run on a slow model still keeps samples (and says so) instead of ending without any.
+  const double burn_in_seconds = options.max_seconds > 0 ? options.max_seconds * kBurnInShare : 0;
+  std::atomic<bool> burn_in_cut{false};
 
   auto start_chain = [&](std::uint32_t k) {
     ChainRecord& rec = records[k];
@@ -246,6 +251,7 @@ SamplingOutcome run_chains(const SamplerOptions& options, std::size_t num_atoms,
     if (rec.error || rec.stopped) return;
     try {
       for (std::uint64_t i = 0; i < steps; ++i) {
+        if (rec.kept >= max_kept) return;  // a cut burn-in keeps samples ahead of the schedule
         if ((options.cancel != nullptr && options.cancel->load()) || stop_time.load()) {
           rec.stopped = true;
           return;
@@ -256,7 +262,11 @@ SamplingOutcome run_chains(const SamplerOptions& options, std::size_t num_atoms,
           return;
         }
         rec.chain->step();
-        if (++rec.steps <= burn_in) continue;
+        if (++rec.steps <= burn_in && rec.kept == 0) {
+          if (burn_in_seconds <= 0 || !(burn_in_cut.load() || seconds_since(t0) > burn_in_seconds))
+            continue;
+          burn_in_cut.store(true);
+        }
         auto cur = rec.chain->current();
         if (rec.kept == 0) {
           for (std::size_t t = 0; t < tracked.size(); ++t) rec.shift[t] = cur[tracked[t]];
@@ -352,6 +362,12 @@ SamplingOutcome run_chains(const SamplerOptions& options, std::size_t num_atoms,
   out.at_max_samples = automatic && !out.stopped_early;
   for (const ChainRecord& rec : records) {
     out.at_max_samples = out.at_max_samples && rec.kept >= max_kept;
+  }
+  if (burn_in_cut.load()) {
+    out.burn_in_cut = true;
+    for (const ChainRecord& rec : records) {
+      out.shortest_burn_in = std::min(out.shortest_burn_in, rec.steps - rec.kept);
+    }
   }
   if (out.stopped_early) {
     out.cancelled = options.cancel != nullptr && options.cancel->load();

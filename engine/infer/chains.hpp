@@ -41,6 +41,10 @@ struct SamplingOutcome {
   bool at_max_samples = false;  ///< automatic stop: the chains reached max_samples
   bool cancelled = false;
   std::string stop_reason;  ///< "time bound" or "cancelled"
+  /// The burn-in reached a quarter of the time bound and ended there (shortest_burn_in: the
+  /// fewest steps a chain discarded).
+  bool burn_in_cut = false;
+  std::uint64_t shortest_burn_in = std::numeric_limits<std::uint64_t>::max();
   double seconds = 0;
 };
 

@@ -36,6 +36,10 @@ InferenceResult run_sampler(const GroundNetwork& net, const SamplerOptions& opti
     result.cancelled = out.cancelled;
     result.message = std::to_string(out.samples) + " " + what + " in " +
                      std::to_string(out.chains) + " chain(s)" + plan_note(plan);
+    if (out.burn_in_cut) {
+      result.message += "; burn-in cut to " + std::to_string(out.shortest_burn_in) +
+                        " step(s) by the time bound (early samples may still reflect the start)";
+    }
     if (out.stopped_early) result.message += "; stopped early (" + out.stop_reason + ")";
     if (out.at_max_samples && !out.converged) {
       char buf[200];

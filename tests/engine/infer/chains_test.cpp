@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <mutex>
+#include <thread>
 
 #include "engine/infer/chains.hpp"
 #include "engine/infer/inference.hpp"
@@ -190,6 +192,56 @@ TEST(Chains, RhatOfAMarginalNextToOneIsNearOne) {
   EXPECT_NEAR(out.mean[0], 1.0 - 0.75e-8, 1e-10);
   EXPECT_GT(out.max_std_error, 0.0);
   EXPECT_LT(out.max_std_error, 1e-8);  // the spread of the two chain means, 5e-9 apart
+}
+
+/// A chain whose every step takes 2 ms (a model far slower than its time bound).
+class SlowChain final : public infer_detail::Chain {
+ public:
+  explicit SlowChain(std::uint64_t seed) : rng_(seed), cur_(1, 0.0) {}
+  void step() override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    cur_[0] = rng_.uniform() < 0.3 ? 1.0 : 0.0;
+  }
+  [[nodiscard]] std::span<const double> current() const override { return cur_; }
+
+ private:
+  infer_detail::Rng rng_;
+  std::vector<double> cur_;
+};
+
+TEST(Chains, ABurnInLongerThanAQuarterOfTheTimeBoundIsCutAndSamplesAreKept) {
+  SamplerOptions o;
+  o.samples = 1'000'000;
+  o.burn_in = 1'000'000;  // 2,000 s of burn-in at 2 ms a step
+  o.chains = 2;
+  o.max_seconds = 0.4;
+  const std::uint32_t atom[] = {0};
+  auto out = infer_detail::run_chains(o, 1, atom, atom, [](std::uint32_t, std::uint64_t seed) {
+    return std::make_unique<SlowChain>(seed);
+  });
+  EXPECT_TRUE(out.stopped_early);
+  EXPECT_TRUE(out.burn_in_cut);
+  EXPECT_GT(out.samples, 0u);
+  EXPECT_GT(out.shortest_burn_in, 0u);
+  EXPECT_LT(out.shortest_burn_in, 1'000'000u);
+  EXPECT_FALSE(out.converged);
+  EXPECT_GE(out.mean[0], 0.0);
+  EXPECT_LE(out.mean[0], 1.0);
+}
+
+TEST(Chains, AnExplicitSampleCountIsKeptWhenTheBurnInIsCut) {
+  SamplerOptions o;
+  o.samples = 20;
+  o.burn_in = 1'000'000;
+  o.chains = 1;
+  o.max_seconds = 0.4;  // the cut comes after 0.1 s; 20 samples take 40 ms
+  const std::uint32_t atom[] = {0};
+  auto out = infer_detail::run_chains(o, 1, atom, atom, [](std::uint32_t, std::uint64_t seed) {
+    return std::make_unique<SlowChain>(seed);
+  });
+  EXPECT_TRUE(out.burn_in_cut);
+  EXPECT_LE(out.samples, 20u);
+  EXPECT_GT(out.samples, 0u);
 }
 
 TEST(Chains, DerivedSeedsDiffer) {
