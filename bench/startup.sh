@@ -3,18 +3,25 @@
 # of each case, and the number of shared libraries the executables load.
 #   bench/startup.sh [KSMC] [SMOKERS_DIR]
 #     KSMC         the ksmc executable (default build/cli/ksmc)
-#     SMOKERS_DIR  the folder with smoking-bench.mln and smk2000.db (the synthetic-smokers corpus,
-#                  not in the repository; default ../shared/corpus/synthetic-smokers). The smk2000
-#                  case is skipped when it is missing.
+#     SMOKERS_DIR  a folder with smoking-bench.mln and smk2000.db; default: smk2000.db made by
+#                  tests/data/corpus/synthetic-smokers/gen_smoking.py 2000 10 0.3 1 (byte-identical
+#                  to the corpus file Alchemy's 3.9 s was measured on).
 #   KSMC_RUNS=N bench/startup.sh ...   (runs a case; default 10)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 ksmc=$(realpath "${1:-$root/build/cli/ksmc}")
-smokers=${2:-$root/../shared/corpus/synthetic-smokers}
 runs=${KSMC_RUNS:-10}
 cd "$root"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+if [ -n "${2:-}" ]; then
+  smokers=$2
+else
+  smokers=$tmp/smokers
+  mkdir -p "$smokers"
+  cp tests/data/corpus/synthetic-smokers/smoking-bench.mln "$smokers/"
+  python3 tests/data/corpus/synthetic-smokers/gen_smoking.py 2000 10 0.3 1 "$smokers/smk2000.db"
+fi
 printf 'Smokes(person)\nCancer(person)\n1.5 Smokes(x) => Cancer(x)\n' >"$tmp/three.mln"
 
 # median NAME CMD...: runs CMD $runs times (output discarded); prints the median wall time and
@@ -50,8 +57,13 @@ median "ksmc infer exact (ProbCog smokers)" "$ksmc" infer \
 median "ksmc scene analyze (fig1)" "$ksmc" scene analyze examples/scenes/fig1.scene.json \
   -r rules/tabletop.mln
 if [ -f "$smokers/smk2000.db" ]; then
-  median "ksmc infer smk2000, 1,000 MC-SAT samples" "$ksmc" infer "$smokers/smoking-bench.mln" \
-    -e "$smokers/smk2000.db" -q Smokes,Cancer --samples 1000 --seed 1
+  median "ksmc infer smk2000, 1,000 MC-SAT samples (1 chain)" "$ksmc" infer \
+    "$smokers/smoking-bench.mln" -e "$smokers/smk2000.db" -q Smokes,Cancer --samples 1000 --seed 1 \
+    --chains 1
+  median "ksmc infer smk2000, 2 chains x 500 samples" "$ksmc" infer "$smokers/smoking-bench.mln" \
+    -e "$smokers/smk2000.db" -q Smokes,Cancer --samples 500 --chains 2 --seed 1
+  median "ksmc infer smk2000, --samples 1000 (4 chains)" "$ksmc" infer \
+    "$smokers/smoking-bench.mln" -e "$smokers/smk2000.db" -q Smokes,Cancer --samples 1000 --seed 1
 else
   echo "smk2000: skipped ($smokers/smk2000.db not found; pass the folder as the second argument)"
 fi
