@@ -40,6 +40,9 @@ set_source_files_properties(run_app.cpp PROPERTIES
 target_link_libraries(ksmc_cli PUBLIC ksmc::engine CLI11::CLI11 fmt::fmt
                       nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_link_libraries(ksmc_cli PUBLIC ksmc::format ksmc::lsp)
+# CLI11 (header-only, 114,000 lines preprocessed) was half the compile time of every command's
+# file: it is compiled once per library as a precompiled header (docs/startup.md "Build time").
+target_precompile_headers(ksmc_cli PRIVATE <CLI/CLI.hpp>)
 
 # The scene commands.
 add_library(ksmc_cli_scene STATIC
@@ -52,6 +55,7 @@ add_library(ksmc_cli_scene STATIC
 )
 ksmc_target_defaults(ksmc_cli_scene)
 target_link_libraries(ksmc_cli_scene PUBLIC ksmc_cli ksmc::scene nlohmann_json::nlohmann_json)
+target_precompile_headers(ksmc_cli_scene PRIVATE <CLI/CLI.hpp>)
 
 # Where ksmc looks for ksmc-scene in an installation, relative to its own folder.
 file(RELATIVE_PATH KSMC_LIBEXEC_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
