@@ -20,11 +20,10 @@ namespace ksmc::cli {
 grammar::WarningOptions WarningFlags::options() const {
   grammar::WarningOptions w;
   w.all_off = quiet;
-  // Off by default: `single-variable` fires on ordinary formulas (`Advises(p,s) => Professor(p)`);
-  // `implication-not-definition` fires on the classic smokers rule `Smokes(x) => Cancer(x)` when
-  // Cancer is the query, which `check` cannot know.
-  for (const char* name : {"single-variable", "implication-not-definition"}) {
-    if (std::find(enabled.begin(), enabled.end(), name) == enabled.end()) w.disabled.insert(name);
+  for (std::string_view name : grammar::kOffByDefaultWarnings) {
+    if (std::find(enabled.begin(), enabled.end(), name) == enabled.end()) {
+      w.disabled.emplace(name);
+    }
   }
   w.disabled.insert(disabled.begin(), disabled.end());
   w.errors = as_errors;

@@ -2,6 +2,7 @@
 /// Diagnostics as values (Soufflé-style): collected, sorted, capped, rendered to text by the
 /// caller. Library code never prints: it adds diagnostics here and the CLI renders them to stderr.
 
+#include <array>
 #include <cstddef>
 #include <set>
 #include <string>
@@ -30,7 +31,14 @@ struct Diagnostic {
   std::vector<DiagnosticNote> notes;
 };
 
-/// Which warnings are enabled. All are on by default.
+/// Warnings that are off unless asked for (`--W NAME`, the language server's `enabledWarnings`):
+/// `single-variable` fires on ordinary formulas (`Advises(p,s) => Professor(p)`);
+/// `implication-not-definition` fires on the classic smokers rule `Smokes(x) => Cancer(x)` when
+/// Cancer is the query, which a check without the query cannot know.
+inline constexpr std::array<std::string_view, 2> kOffByDefaultWarnings = {
+    "single-variable", "implication-not-definition"};
+
+/// Which warnings are enabled. All are on by default (callers switch kOffByDefaultWarnings off).
 struct WarningOptions {
   bool all_off = false;
   std::set<std::string> disabled;  ///< warning names switched off

@@ -1,7 +1,9 @@
 #include "lsp/protocol.hpp"
 
 #include <cctype>
+#include <filesystem>
 
+#include "engine/model/evidence_warnings.hpp"
 #include "lsp/server.hpp"
 
 namespace ksmc::lsp {
@@ -79,14 +81,27 @@ std::map<std::string, json> diagnostics_by_uri(const Document& doc) {
   for (const grammar::Diagnostic& d : a.diagnostics) {
     grammar::SourceLoc loc = d.loc;
     if (!loc.valid()) loc = grammar::SourceLoc{a.main_file, 1, 1};
-    if (doc.kind == DocumentKind::Db && loc.file != a.main_file) continue;
+    json related = json::array();
+    std::string message = d.message;
+    if (doc.kind == DocumentKind::Db && loc.file != a.main_file) {
+      // A .db shows what its model says about this evidence: errors (the evidence cannot be
+      // checked past them) and the warnings that need evidence, at the top of the .db with the
+      // model's place as related information. The model's other warnings belong to the model.
+      if (d.severity != grammar::Severity::Error && !engine::depends_on_evidence(d.warning_name))
+        continue;
+      const auto [mb, me] = ranges.token(loc);
+      related.push_back(
+          json{{"location", ranges.location(loc.file, mb, me)}, {"message", "in the model"}});
+      message = std::filesystem::path(a.sources.name(loc.file)).filename().string() + ":" +
+                std::to_string(loc.line) + ":" + std::to_string(loc.col) + ": " + message;
+      loc = grammar::SourceLoc{a.main_file, 1, 1};
+    }
     const auto [b, e] = ranges.token(loc);
     json item{{"range", ranges.range(loc.file, b, e)},
               {"severity", d.severity == grammar::Severity::Error ? 1 : 2},
               {"source", "ksmc"},
-              {"message", d.message}};
+              {"message", message}};
     if (!d.warning_name.empty()) item["code"] = d.warning_name;
-    json related = json::array();
     for (const auto& n : d.notes) {
       if (!n.loc.valid()) {
         item["message"] = item["message"].get<std::string>() + "\nnote: " + n.message;

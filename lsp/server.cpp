@@ -190,12 +190,15 @@ void Server::configure(const json& settings) {
         s["dialect"] == "pracmln" ? grammar::Dialect::Pracmln : grammar::Dialect::Alchemy;
   }
   if (s.contains("model") && s["model"].is_string()) settings_.model = s["model"];
-  if (s.contains("disabledWarnings") && s["disabledWarnings"].is_array()) {
-    settings_.disabled_warnings.clear();
-    for (const auto& w : s["disabledWarnings"]) {
-      if (w.is_string()) settings_.disabled_warnings.push_back(w);
+  auto names = [&](const char* key, std::vector<std::string>& out) {
+    if (!s.contains(key) || !s[key].is_array()) return;
+    out.clear();
+    for (const auto& w : s[key]) {
+      if (w.is_string()) out.push_back(w);
     }
-  }
+  };
+  names("disabledWarnings", settings_.disabled_warnings);
+  names("enabledWarnings", settings_.enabled_warnings);
 }
 
 Document* Server::find(const json& params) {
@@ -272,6 +275,10 @@ void Server::reanalyze(Document& doc, std::vector<json>& out) {
   req.dialect = settings_.dialect;
   req.warnings.disabled.insert(settings_.disabled_warnings.begin(),
                                settings_.disabled_warnings.end());
+  for (std::string_view name : grammar::kOffByDefaultWarnings) {
+    const auto& on = settings_.enabled_warnings;
+    if (std::find(on.begin(), on.end(), name) == on.end()) req.warnings.disabled.emplace(name);
+  }
   if (doc.kind == DocumentKind::Db) {
     req.model_path = find_model(doc.path, doc.text, settings_.model, root_);
     // A model that was there and is gone (deleted, renamed) is reported, not silently dropped.

@@ -27,11 +27,13 @@ struct Document {
 };
 
 /// Settings from initializationOptions or workspace/didChangeConfiguration (`ksmc` section):
-/// {"dialect": "alchemy"|"pracmln", "model": "FILE.mln", "disabledWarnings": [names]}.
+/// {"dialect": "alchemy"|"pracmln", "model": "FILE.mln", "disabledWarnings": [names],
+/// "enabledWarnings": [names of warnings that are off by default]}.
 struct Settings {
   grammar::Dialect dialect = grammar::Dialect::Alchemy;
   std::string model;
   std::vector<std::string> disabled_warnings;
+  std::vector<std::string> enabled_warnings;
 };
 
 class Server {

@@ -20,6 +20,7 @@ function activate(context) {
         dialect: config.get("dialect"),
         model: config.get("model"),
         disabledWarnings: config.get("disabledWarnings"),
+        enabledWarnings: config.get("enabledWarnings"),
       },
       synchronize: { configurationSection: "ksmc" },
     }

@@ -17,6 +17,11 @@
 
 namespace ksmc::engine {
 
+/// Whether the warning of that name is one of the above (its meaning depends on the evidence).
+inline bool depends_on_evidence(const std::string& warning_name) {
+  return warning_name == "undetermined-predicate" || warning_name == "implication-not-definition";
+}
+
 /// `queries`: predicates that will be queried (they are computed, so both warnings skip them).
 void evidence_warnings(const grammar::ast::MlnFile& mln, const BuiltModel& built,
                        const std::vector<std::string>& queries, grammar::Diagnostics& diags);
