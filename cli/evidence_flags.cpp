@@ -77,6 +77,19 @@ void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
   cmd.add_option("--pose-prior-trans", o.likelihood.pose_prior_trans_m,
                  "Pose prior sigma for objects without keypoints, metres")
       ->capture_default_str();
+  cmd.add_option("--evidence-uncertainty", o.prior.evidence.uncertainty_k,
+                 "Contact and intersect tolerances of a pair at least K standard deviations of "
+                 "its gap (each object's Laplace covariance), stable up to K tilt sigmas; 0: the "
+                 "paper's fixed tolerances")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option_function<std::string>(
+         "--candidate-weights",
+         [&o](const std::string& name) { o.ddmcmc.posterior_weights = name == "posterior"; },
+         "Weight of a DDMCMC candidate: likelihood (the paper) or posterior (likelihood x prior "
+         "of its scene graph)")
+      ->check(CLI::IsMember({"likelihood", "posterior"}))
+      ->default_str(o.ddmcmc.posterior_weights ? "posterior" : "likelihood");
 }
 
 }  // namespace ksmc::cli

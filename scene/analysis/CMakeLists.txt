@@ -3,6 +3,7 @@
 add_library(ksmc_scene_analysis
   likelihood.cpp
   pnp.cpp
+  pose_uncertainty.cpp
   prior.cpp
   prior_elimination.cpp
   prior_approx.cpp

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "scene/analysis/pose_uncertainty.hpp"
+
 namespace ksmc::scene {
 
 std::string AnalyzeOptions::validate() const {
@@ -20,9 +22,19 @@ SceneAnalysis analyze_scene(const Scene& scene, const SceneModel& model,
   const auto t0 = std::chrono::steady_clock::now();
   SceneAnalysis out;
   const Likelihood likelihood(scene, options.likelihood);
-  MlnScenePrior prior(scene, model, options.prior);
+  MlnPriorOptions prior_options = options.prior;
+  if (prior_options.evidence.uncertainty_k > 0) {
+    // Evidence under pose uncertainty: the tolerances follow each object's Laplace covariance.
+    prior_options.evidence.position_covariance.clear();
+    prior_options.evidence.tilt_sigma_rad.clear();
+    for (const PoseUncertainty& u : pose_uncertainty(scene, likelihood)) {
+      prior_options.evidence.position_covariance.push_back(u.position_covariance);
+      prior_options.evidence.tilt_sigma_rad.push_back(u.tilt_sigma_rad);
+    }
+  }
+  MlnScenePrior prior(scene, model, prior_options);
   DdmcmcOptions chain_options = options.ddmcmc;
-  chain_options.evidence = options.prior.evidence;
+  chain_options.evidence = prior_options.evidence;
   out.chain = run_ddmcmc(scene, likelihood, prior, chain_options);
   out.prior_stats = prior.stats();
   if (out.chain.cancelled) return out;  // Ctrl-C: the caller writes nothing

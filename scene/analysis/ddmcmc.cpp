@@ -11,6 +11,7 @@
 
 #include "scene/analysis/ddmcmc_moves.hpp"
 #include "scene/analysis/pnp.hpp"
+#include "scene/analysis/pose_uncertainty.hpp"
 #include "scene/model/box.hpp"
 
 namespace ksmc::scene {
@@ -46,31 +47,6 @@ Pose apply_delta(const Pose& pose, const Eigen::Matrix<double, 6, 1>& x) {
     out.linear() = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() * pose.linear();
   out.translation() += x.tail<3>();
   return out;
-}
-
-/// Cholesky factor of the Laplace approximation's covariance of object i's keypoint likelihood
-/// at `mode`: the inverse of minus the Hessian of log p(D|pose) (central differences in the
-/// apply_delta parameters). nullopt when the Hessian is not negative definite.
-std::optional<Eigen::Matrix<double, 6, 6>> laplace_factor(const Likelihood& lik, std::size_t i,
-                                                          const Pose& mode) {
-  using Vec6 = Eigen::Matrix<double, 6, 1>;
-  const Vec6 h = (Vec6() << 1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5).finished();
-  auto f = [&](const Vec6& x) { return lik.object_log_likelihood(i, apply_delta(mode, x)); };
-  Eigen::Matrix<double, 6, 6> H;
-  for (int a = 0; a < 6; ++a)
-    for (int b = a; b < 6; ++b) {
-      Vec6 ea = Vec6::Zero(), eb = Vec6::Zero();
-      ea(a) = h(a);
-      eb(b) = h(b);
-      H(a, b) = H(b, a) = (f(ea + eb) - f(ea - eb) - f(-ea + eb) + f(-ea - eb)) / (4 * h(a) * h(b));
-    }
-  if (!H.allFinite()) return std::nullopt;
-  Eigen::LLT<Eigen::Matrix<double, 6, 6>> info(-H);
-  if (info.info() != Eigen::Success) return std::nullopt;
-  const Eigen::Matrix<double, 6, 6> cov = info.solve(Eigen::Matrix<double, 6, 6>::Identity());
-  Eigen::LLT<Eigen::Matrix<double, 6, 6>> chol(cov);
-  if (chol.info() != Eigen::Success) return std::nullopt;
-  return Eigen::Matrix<double, 6, 6>(chol.matrixL());
 }
 
 Pose laplace_sample(const Pose& mode, const Eigen::Matrix<double, 6, 6>& L, std::mt19937_64& rng) {
@@ -384,24 +360,41 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
         cand_poses.push_back(std::move(c));
       }
     }
+    result.seconds_likelihood += seconds_since(t0);
+    // Posterior weights: each candidate's likelihood plus the prior of its scene graph (the
+    // prior caches by evidence, so the candidates of one move mostly share a few evaluations).
+    std::vector<PriorEvaluation> cand_prior;
+    const std::vector<double> cand_ll = log_w;  // total log-likelihood of each candidate
+    if (options.posterior_weights && !step.hypothesis_jump) {
+      t0 = Clock::now();
+      cand_prior.reserve(cand_poses.size());
+      for (std::size_t k = 0; k < cand_poses.size(); ++k) {
+        cand_prior.push_back(prior.evaluate(cand_poses[k]));
+        log_w[k] += cand_prior.back().log_prior;
+      }
+      result.seconds_prior += seconds_since(t0);
+    }
     const auto best =
         static_cast<std::size_t>(std::max_element(log_w.begin(), log_w.end()) - log_w.begin());
     step.pnp_best = best == pnp_index;
-    step.proposal_log_likelihood = log_w[best];
-    result.seconds_likelihood += seconds_since(t0);
 
     t0 = Clock::now();
-    PriorEvaluation pe = prior.evaluate(cand_poses[best]);
+    PriorEvaluation pe =
+        cand_prior.empty() ? prior.evaluate(cand_poses[best]) : std::move(cand_prior[best]);
     result.seconds_prior += seconds_since(t0);
+    // The candidate's likelihood (log_w holds the posterior under posterior weights).
+    const double proposal_ll = cand_ll[best];
+    step.proposal_log_likelihood = proposal_ll;
     step.proposal_log_prior = pe.log_prior;
     const std::string key = evidence_key(pe.evidence);
     step.evidence_changed = key != current_key;
     step.log_acceptance =
         step.hypothesis_jump
-            ? jump_log_acceptance(current.log_posterior(), log_w[best] + pe.log_prior, 0.0,
+            ? jump_log_acceptance(current.log_posterior(), proposal_ll + pe.log_prior, 0.0,
                                   -jump_log_q_ratio)
-            : log_acceptance_ratio(current.log_posterior(), log_w[best] + pe.log_prior, log_w,
-                                   current.log_likelihood, best);
+            : log_acceptance_ratio(
+                  current.log_posterior(), proposal_ll + pe.log_prior, log_w,
+                  cand_prior.empty() ? current.log_likelihood : current.log_posterior(), best);
     // Always draw u so the random stream does not depend on the outcome of earlier steps.
     const double u = uniform(rng);
     step.accepted = step.log_acceptance >= 0 || std::log(u) < step.log_acceptance;
@@ -409,11 +402,11 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
       ++result.accepted;
       if (options.moves == MoveMode::PerObject) {
         object_ll[static_cast<std::size_t>(step.object)] = cand_object_ll[best];
-        total_ll = log_w[best];
+        total_ll = proposal_ll;
       } else {
         for (std::size_t i = 0; i < n_obj; ++i)
           object_ll[i] = likelihood.object_log_likelihood(i, cand_poses[best][i]);
-        total_ll = log_w[best];
+        total_ll = proposal_ll;
       }
       current = make_state(std::move(cand_poses[best]), total_ll, std::move(pe));
       current_key = key;

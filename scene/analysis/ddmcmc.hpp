@@ -82,6 +82,13 @@ struct DdmcmcOptions {
   /// density enters the MH ratio). Default 0.2. Objects without hypotheses draw nothing for it,
   /// so their chains are those of earlier versions.
   double hypothesis_rate = 0.2;
+  /// Weight of a candidate, for choosing the proposal and in the Q terms of the MH ratio. false
+  /// (the paper): its likelihood p(D|e). true: its posterior p(D|e) p(M(e)), the likelihood times
+  /// the prior of the candidate's scene graph, so that among candidates the keypoints hardly tell
+  /// apart (mostly along the line of sight) the physically plausible one becomes the proposal;
+  /// with likelihood weights the knowledge-driven candidates above win only when they are also
+  /// the likelihood maximum, which they almost never are (docs/scene-analysis.md). Default true.
+  bool posterior_weights = true;
   /// Tolerances for the knowledge-driven candidates; analyze_scene copies the prior's.
   EvidenceOptions evidence;
   /// When set and true, the chain stops before its next iteration (Ctrl-C); may be null.

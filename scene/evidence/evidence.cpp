@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -47,6 +49,8 @@ std::string EvidenceOptions::validate() const {
   // A negative margin would let higher() be symmetric (rule r6 forbids it).
   if (!(std::isfinite(higher_margin_m) && higher_margin_m >= 0))
     return fmt::format("higher_margin_m: must be a finite number >= 0, got {}", higher_margin_m);
+  if (!(std::isfinite(uncertainty_k) && uncertainty_k >= 0))
+    return fmt::format("uncertainty_k: must be a finite number >= 0, got {}", uncertainty_k);
   return {};
 }
 
@@ -64,10 +68,19 @@ const char* contact_kind_name(ContactKind k) {
   return "none";
 }
 
-PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& options,
-                           bool explain) {
+PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& options, bool explain,
+                           const Eigen::Matrix3d* covariance_sum) {
   PairEvidence pe;
-  const double tol = options.contact_distance_m;
+  const bool scaled = covariance_sum != nullptr && options.uncertainty_k > 0;
+  // The largest contact tolerance over all directions, for the early rejections.
+  double tol = options.contact_distance_m;
+  if (scaled) {
+    const double lambda_max =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(*covariance_sum, Eigen::EigenvaluesOnly)
+            .eigenvalues()(2);
+    tol = std::max(tol, options.uncertainty_k * std::sqrt(std::max(0.0, lambda_max)));
+  }
+  double depth_tol = options.intersect_depth_m;
   // 1. Bounding spheres: a cheap lower bound of the distance.
   const double sphere_gap = (b.centre - a.centre).norm() - a.radius() - b.radius();
   if (sphere_gap > tol) {
@@ -80,6 +93,12 @@ PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& op
   // 2. Separating axes: a positive gap is a lower bound of the distance, a non-positive one is
   // minus the exact penetration depth.
   const SatResult sat = sat_box_box(a, b);
+  if (scaled) {
+    // The tolerances along the separating axis (the direction the gap or the depth is measured).
+    const double sigma = std::sqrt(std::max(0.0, sat.axis.dot(*covariance_sum * sat.axis)));
+    tol = std::max(options.contact_distance_m, options.uncertainty_k * sigma);
+    depth_tol = std::max(options.intersect_depth_m, options.uncertainty_k * sigma);
+  }
   if (sat.separation > tol) {
     pe.distance = sat.separation;
     pe.exact = false;
@@ -114,18 +133,17 @@ PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& op
       pe.reason = fmt::format("intersect: one box inside the other (depth {})", mm(depth));
     return pe;
   }
-  if (depth > options.intersect_depth_m) {
+  if (depth > depth_tol) {
     pe.intersect = true;
     if (explain)
-      pe.reason = fmt::format("intersect: depth {} > intersect depth {}", mm(depth),
-                              mm(options.intersect_depth_m));
+      pe.reason = fmt::format("intersect: depth {} > intersect depth {}", mm(depth), mm(depth_tol));
     return pe;
   }
   pe.contact = true;
   pe.kind = contact_kind(a, b, 0.0);
   if (explain)
     pe.reason = fmt::format("contact ({}): touching, depth {} <= intersect depth {}",
-                            contact_kind_name(pe.kind), mm(depth), mm(options.intersect_depth_m));
+                            contact_kind_name(pe.kind), mm(depth), mm(depth_tol));
   return pe;
 }
 
@@ -165,11 +183,26 @@ SceneEvidence compute_evidence(const Scene& scene, std::span<const Pose> object_
   ev.higher.assign(n * n, 0);
   ev.pairs.reserve(n * (n - 1) / 2);
   std::vector<std::uint8_t> touched(n, 0);
+  // Pose uncertainty per body (0 = the table, which has none).
+  const bool scaled =
+      options.uncertainty_k > 0 && options.position_covariance.size() == object_poses.size();
+  auto covariance = [&](std::size_t body) -> Eigen::Matrix3d {
+    return body == 0 ? Eigen::Matrix3d::Zero() : options.position_covariance[body - 1];
+  };
+  EvidenceOptions stable_options;  // is_stable reads only the vertical angle
   for (std::size_t a = 0; a < n; ++a) {
     // The table is stable by definition (rule r9 requires it) and does not hover.
-    ev.stable[a] = a == 0 || is_stable(bodies[a], options) ? 1 : 0;
+    stable_options.vertical_angle_rad = options.vertical_angle_rad;
+    if (a > 0 && options.uncertainty_k > 0 && a - 1 < options.tilt_sigma_rad.size())
+      stable_options.vertical_angle_rad =
+          std::clamp(options.uncertainty_k * options.tilt_sigma_rad[a - 1],
+                     options.vertical_angle_rad, std::numbers::pi / 4);
+    ev.stable[a] = a == 0 || is_stable(bodies[a], stable_options) ? 1 : 0;
     for (std::size_t b = a + 1; b < n; ++b) {
-      PairEvidence pe = classify_pair(bodies[a], bodies[b], options, explain);
+      Eigen::Matrix3d cov_sum;
+      if (scaled) cov_sum = covariance(a) + covariance(b);
+      PairEvidence pe =
+          classify_pair(bodies[a], bodies[b], options, explain, scaled ? &cov_sum : nullptr);
       pe.a = static_cast<std::uint32_t>(a);
       pe.b = static_cast<std::uint32_t>(b);
       if (pe.contact) ev.contact[a * n + b] = ev.contact[b * n + a] = 1;

@@ -3,6 +3,7 @@
 /// oriented boxes in the table frame. Contact and intersection come from box-box queries (FCL,
 /// cross-checked against an exact separating-axis test), classified with tolerances.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <numbers>
 #include <span>
@@ -31,6 +32,20 @@ struct EvidenceOptions {
   double vertical_angle_rad = 5.0 * std::numbers::pi / 180.0;
   double higher_margin_m = 0.0;  ///< higher(a,b) needs z_a > z_b + margin (see docs)
   HigherRule higher_rule = HigherRule::CentreAboveTop;  ///< what z_a and z_b are (see HigherRule)
+  /// Evidence under pose uncertainty (issue #14, docs/scene-analysis.md): when > 0 and
+  /// `position_covariance` holds one matrix per object, the tolerances of a pair follow the
+  /// uncertainty of its gap: with sigma the standard deviation of the two boxes' relative position
+  /// along the pair's separating axis (sum of both covariances; the table has none), contact needs
+  /// gap <= max(contact_distance_m, k sigma) and intersect needs depth > max(intersect_depth_m,
+  /// k sigma); stable(o) accepts a tilt up to max(vertical_angle_rad, k tilt_sigma_rad[o]). A gap
+  /// or a penetration the sensor cannot tell from zero is then not taken as evidence. 0: the
+  /// paper's fixed tolerances. analyze_scene fills the covariances (pose_uncertainty.hpp).
+  double uncertainty_k = 0;
+  /// Per object: covariance of its position (table frame, m^2). Empty: no uncertainty.
+  std::vector<Eigen::Matrix3d> position_covariance;
+  /// Per object: standard deviation of its tilt (rotation about a horizontal axis), radians.
+  /// Empty or shorter: no tilt uncertainty.
+  std::vector<double> tilt_sigma_rad;
   [[nodiscard]] std::string validate() const;  ///< name of the bad field with reason, or empty
 };
 
@@ -55,8 +70,10 @@ struct PairEvidence {
 /// a positive gap -> exact distance (FCL GJK), contact when <= contact_distance_m; overlapping:
 /// one box inside the other -> intersect (contained); penetration depth (exact, from the 15 SAT
 /// axes) > intersect_depth_m -> intersect; else contact (touching faces have depth 0).
+/// `covariance_sum`: the sum of both boxes' position covariances for uncertainty-scaled
+/// tolerances (EvidenceOptions::uncertainty_k); nullptr or k = 0: the fixed tolerances.
 PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& options,
-                           bool explain = true);
+                           bool explain = true, const Eigen::Matrix3d* covariance_sum = nullptr);
 
 /// stable(o): some box axis within vertical_angle_rad of the table's z axis.
 bool is_stable(const Box& box, const EvidenceOptions& options);

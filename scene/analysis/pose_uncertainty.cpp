@@ -1,0 +1,72 @@
+#include "scene/analysis/pose_uncertainty.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "scene/analysis/pnp.hpp"
+
+namespace ksmc::scene {
+namespace {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+Pose apply_delta(const Pose& pose, const Vec6& x) {
+  Pose out = pose;
+  const Eigen::Vector3d omega = x.head<3>();
+  const double angle = omega.norm();
+  if (angle > 0)
+    out.linear() = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() * pose.linear();
+  out.translation() += x.tail<3>();
+  return out;
+}
+
+}  // namespace
+
+std::optional<Eigen::Matrix<double, 6, 6>> laplace_factor(const Likelihood& lik, std::size_t i,
+                                                          const Pose& mode) {
+  const Vec6 h = (Vec6() << 1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5).finished();
+  auto f = [&](const Vec6& x) { return lik.object_log_likelihood(i, apply_delta(mode, x)); };
+  Eigen::Matrix<double, 6, 6> H;
+  for (int a = 0; a < 6; ++a)
+    for (int b = a; b < 6; ++b) {
+      Vec6 ea = Vec6::Zero(), eb = Vec6::Zero();
+      ea(a) = h(a);
+      eb(b) = h(b);
+      H(a, b) = H(b, a) = (f(ea + eb) - f(ea - eb) - f(-ea + eb) + f(-ea - eb)) / (4 * h(a) * h(b));
+    }
+  if (!H.allFinite()) return std::nullopt;
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> info(-H);
+  if (info.info() != Eigen::Success) return std::nullopt;
+  const Eigen::Matrix<double, 6, 6> cov = info.solve(Eigen::Matrix<double, 6, 6>::Identity());
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> chol(cov);
+  if (chol.info() != Eigen::Success) return std::nullopt;
+  return Eigen::Matrix<double, 6, 6>(chol.matrixL());
+}
+
+std::vector<PoseUncertainty> pose_uncertainty(const Scene& scene, const Likelihood& likelihood) {
+  std::vector<PoseUncertainty> out(scene.objects.size());
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const auto& o = scene.objects[i];
+    PoseUncertainty& u = out[i];
+    u.position_covariance = Eigen::Matrix3d::Identity() * o.proposal.trans_m * o.proposal.trans_m;
+    u.tilt_sigma_rad = o.proposal.rot_rad;
+    const std::optional<Pose> fit = pnp_pose(scene, likelihood, i, o.pose_table);
+    if (!fit) continue;
+    const auto L = laplace_factor(likelihood, i, *fit);
+    if (!L) continue;
+    const Eigen::Matrix<double, 6, 6> cov = *L * L->transpose();
+    u.position_covariance = cov.bottomRightCorner<3, 3>();
+    // The tilt: the rotation vector's horizontal part (table frame), its larger axis.
+    const Eigen::Matrix2d tilt = cov.topLeftCorner<2, 2>();
+    u.tilt_sigma_rad = std::sqrt(
+        std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(tilt, Eigen::EigenvaluesOnly)
+                          .eigenvalues()(1)));
+    u.from_observations = true;
+  }
+  return out;
+}
+
+}  // namespace ksmc::scene

@@ -1,0 +1,36 @@
+#pragma once
+/// The uncertainty of each object's pose given its observations, for the evidence under pose
+/// uncertainty (EvidenceOptions::uncertainty_k): the Laplace approximation of the object's
+/// likelihood at its data-driven fit (pnp.hpp), i.e. the inverse of minus the Hessian of
+/// log p(D|pose). A monocular camera with few keypoints leaves the position along the line of
+/// sight uncertain by centimetres (docs/scene-analysis.md); this is where that number comes from.
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "scene/analysis/likelihood.hpp"
+#include "scene/model/scene.hpp"
+
+namespace ksmc::scene {
+
+/// Cholesky factor L (cov = L L^T) of the Laplace approximation of object i's likelihood at
+/// `mode`, in the parameters x = (rotation vector, translation) of a pose moved by
+/// exp(x_rot) about its centre (table frame) and translated by x_trans. Central differences.
+/// nullopt when the Hessian is not negative definite (too few observations).
+[[nodiscard]] std::optional<Eigen::Matrix<double, 6, 6>> laplace_factor(const Likelihood& lik,
+                                                                        std::size_t i,
+                                                                        const Pose& mode);
+
+struct PoseUncertainty {
+  Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();  ///< table frame, m^2
+  double tilt_sigma_rad = 0;       ///< std. dev. of the rotation about the worst horizontal axis
+  bool from_observations = false;  ///< Laplace fit (else the object's proposal_sigma)
+};
+
+/// Per object: the Laplace covariance at its data-driven fit; objects without a fit (no or too
+/// few observations) get the isotropic proposal_sigma of the scene file.
+[[nodiscard]] std::vector<PoseUncertainty> pose_uncertainty(const Scene& scene,
+                                                            const Likelihood& likelihood);
+
+}  // namespace ksmc::scene
