@@ -77,10 +77,19 @@ void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
   cmd.add_option("--pose-prior-trans", o.likelihood.pose_prior_trans_m,
                  "Pose prior sigma for objects without keypoints, metres")
       ->capture_default_str();
+  // The command line's default is measured (docs/scene-eval.md, "Evidence under pose
+  // uncertainty"); the library's EvidenceOptions default stays the paper's fixed tolerances.
+  o.prior.evidence.uncertainty_k = 2.0;
+  o.prior.evidence.intersect_uncertainty_k = 1.0;
   cmd.add_option("--evidence-uncertainty", o.prior.evidence.uncertainty_k,
                  "Contact and intersect tolerances of a pair at least K standard deviations of "
                  "its gap (each object's Laplace covariance), stable up to K tilt sigmas; 0: the "
                  "paper's fixed tolerances")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--intersect-uncertainty", o.prior.evidence.intersect_uncertainty_k,
+                 "The K of --evidence-uncertainty for the intersect tolerance alone (default: "
+                 "the same K)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd.add_option_function<std::string>(

@@ -87,8 +87,11 @@ struct DdmcmcOptions {
   /// the prior of the candidate's scene graph, so that among candidates the keypoints hardly tell
   /// apart (mostly along the line of sight) the physically plausible one becomes the proposal;
   /// with likelihood weights the knowledge-driven candidates above win only when they are also
-  /// the likelihood maximum, which they almost never are (docs/scene-analysis.md). Default true.
-  bool posterior_weights = true;
+  /// the likelihood maximum, which they almost never are. Default false: measured on the hard
+  /// sets (docs/scene-eval.md) it helps with the paper's fixed tolerances (Fig. 1-like 4 -> 7 of
+  /// 20) but not with the uncertainty-scaled ones, and it evaluates the prior of every candidate
+  /// (about 10x the time at 30 objects).
+  bool posterior_weights = false;
   /// Tolerances for the knowledge-driven candidates; analyze_scene copies the prior's.
   EvidenceOptions evidence;
   /// When set and true, the chain stops before its next iteration (Ctrl-C); may be null.

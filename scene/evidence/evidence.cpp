@@ -51,6 +51,9 @@ std::string EvidenceOptions::validate() const {
     return fmt::format("higher_margin_m: must be a finite number >= 0, got {}", higher_margin_m);
   if (!(std::isfinite(uncertainty_k) && uncertainty_k >= 0))
     return fmt::format("uncertainty_k: must be a finite number >= 0, got {}", uncertainty_k);
+  if (!std::isfinite(intersect_uncertainty_k))
+    return fmt::format("intersect_uncertainty_k: must be a finite number, got {}",
+                       intersect_uncertainty_k);
   return {};
 }
 
@@ -97,7 +100,9 @@ PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& op
     // The tolerances along the separating axis (the direction the gap or the depth is measured).
     const double sigma = std::sqrt(std::max(0.0, sat.axis.dot(*covariance_sum * sat.axis)));
     tol = std::max(options.contact_distance_m, options.uncertainty_k * sigma);
-    depth_tol = std::max(options.intersect_depth_m, options.uncertainty_k * sigma);
+    const double k_depth = options.intersect_uncertainty_k < 0 ? options.uncertainty_k
+                                                               : options.intersect_uncertainty_k;
+    depth_tol = std::max(options.intersect_depth_m, k_depth * sigma);
   }
   if (sat.separation > tol) {
     pe.distance = sat.separation;

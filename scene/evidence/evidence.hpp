@@ -41,6 +41,10 @@ struct EvidenceOptions {
   /// or a penetration the sensor cannot tell from zero is then not taken as evidence. 0: the
   /// paper's fixed tolerances. analyze_scene fills the covariances (pose_uncertainty.hpp).
   double uncertainty_k = 0;
+  /// The k of the intersect tolerance alone; negative (default): the same as uncertainty_k.
+  /// A smaller one keeps the penetrations of false estimates (1-2.5 cm) visible while contact
+  /// and stable follow the wider tolerance.
+  double intersect_uncertainty_k = -1;
   /// Per object: covariance of its position (table frame, m^2). Empty: no uncertainty.
   std::vector<Eigen::Matrix3d> position_covariance;
   /// Per object: standard deviation of its tilt (rotation about a horizontal axis), radians.
