@@ -5,6 +5,11 @@
 #include <algorithm>
 #include <random>
 
+#include <Eigen/Geometry>
+#include <cmath>
+#include <string>
+
+#include "scene/analysis/prior.hpp"
 #include "scene/evidence/evidence.hpp"
 #include "scene/evidence/fcl_box.hpp"
 #include "scene/evidence/rules.hpp"
@@ -60,6 +65,52 @@ void BM_ComputeEvidence30(benchmark::State& state) {
   state.counters["contact_atoms"] = static_cast<double>(contacts);
 }
 BENCHMARK(BM_ComputeEvidence30)->Unit(benchmark::kMicrosecond);
+
+// Evidence under pose uncertainty (issue #14): every object with a monocular-like covariance
+// (16 mm along a line of sight 40 degrees below the horizontal, 3 mm across), K = 2 / 1.
+void BM_ComputeEvidence30Uncertainty(benchmark::State& state) {
+  const Scene s = thirty_object_scene();
+  EvidenceOptions options;
+  options.uncertainty_k = 2;
+  options.intersect_uncertainty_k = 1;
+  const Eigen::Vector3d los = Eigen::Vector3d(0, std::cos(0.7), -std::sin(0.7)).normalized();
+  const Eigen::Matrix3d cov = 0.016 * 0.016 * los * los.transpose() +
+                              0.003 * 0.003 * (Eigen::Matrix3d::Identity() - los * los.transpose());
+  options.position_covariance.assign(s.objects.size(), cov);
+  options.tilt_sigma_rad.assign(s.objects.size(), 0.03);
+  std::size_t contacts = 0;
+  for (auto _ : state) {
+    SceneEvidence ev = compute_evidence(s, options);
+    contacts = std::count(ev.contact.begin(), ev.contact.end(), std::uint8_t{1});
+    benchmark::DoNotOptimize(ev);
+  }
+  state.counters["contact_atoms"] = static_cast<double>(contacts);
+}
+BENCHMARK(BM_ComputeEvidence30Uncertainty)->Unit(benchmark::kMicrosecond);
+
+// The MLN prior of the 30-object scene's scene graph (issue #14 target: <= 20 ms), uncached:
+// evidence, grounding and the exact reduction (elimination) each run.
+void BM_Prior30(benchmark::State& state) {
+  const Scene s = thirty_object_scene();
+  grammar::SourceManager sources;
+  grammar::Diagnostics diags;
+  auto sm =
+      load_scene_rules(std::string(KSMC_SOURCE_DIR) + "/rules/tabletop.mln", s, sources, diags);
+  if (!sm) {
+    state.SkipWithError("rules/tabletop.mln did not load");
+    return;
+  }
+  std::vector<Pose> poses;
+  for (const auto& o : s.objects) poses.push_back(o.pose_table);
+  double log_prior = 0;
+  for (auto _ : state) {
+    MlnScenePrior prior(s, *sm);
+    log_prior = prior.evaluate(poses).log_prior;
+    benchmark::DoNotOptimize(log_prior);
+  }
+  state.counters["log_prior"] = log_prior;
+}
+BENCHMARK(BM_Prior30)->Unit(benchmark::kMillisecond);
 
 void BM_ComputeEvidence30Explain(benchmark::State& state) {
   const Scene s = thirty_object_scene();

@@ -22,7 +22,7 @@ Scene one_box(double gap, double tilt = 0) {
   o.half_extents = kCube;
   o.pose_table = Pose::Identity();
   o.pose_table.linear() = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  o.pose_table.translation() = {0.1, 0.1, kCube.z() + gap};
+  o.pose_table.translation() = Eigen::Vector3d(0.1, 0.1, kCube.z() + gap);
   s.objects.push_back(o);
   return s;
 }
