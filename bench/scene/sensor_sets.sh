@@ -32,6 +32,7 @@ mkdir -p "$out"
 for kind in fig1 towers objects15; do
   for sensor in stereo rgbd mono mono_outliers; do
     dir=$out/$sensor/$kind
+    mkdir -p "$out/$sensor"
     [ -d "$dir" ] || nice "$ksmc" scene synth --seed "$seed" ${kinds[$kind]} $cam ${sensors[$sensor]} \
       -o "$dir" > /dev/null || exit 1
     likelihoods=gaussian
