@@ -59,6 +59,13 @@ std::vector<PoseUncertainty> pose_uncertainty(const Scene& scene, const Likeliho
     if (!L) continue;
     const Eigen::Matrix<double, 6, 6> cov = *L * L->transpose();
     u.position_covariance = cov.bottomRightCorner<3, 3>();
+    // A rotation moves the box's surface too: a point at the half diagonal r from the centre by up
+    // to r sigma_rot (sigma_rot the rotation covariance's largest axis). Added isotropically, so
+    // that a well-placed but slightly turned box does not dip a corner past the tolerances.
+    const double rot_var = std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(
+                                             cov.topLeftCorner<3, 3>(), Eigen::EigenvaluesOnly)
+                                             .eigenvalues()(2));
+    u.position_covariance += Eigen::Matrix3d::Identity() * o.half_extents.squaredNorm() * rot_var;
     // The tilt: the rotation vector's horizontal part (table frame), its larger axis.
     const Eigen::Matrix2d tilt = cov.topLeftCorner<2, 2>();
     u.tilt_sigma_rad = std::sqrt(

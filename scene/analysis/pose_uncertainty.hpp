@@ -23,7 +23,9 @@ namespace ksmc::scene {
                                                                         const Pose& mode);
 
 struct PoseUncertainty {
-  Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();  ///< table frame, m^2
+  /// Table frame, m^2: the Laplace translation block plus (half diagonal x rotation sigma)^2 I,
+  /// the surface's displacement by the rotation uncertainty.
+  Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();
   double tilt_sigma_rad = 0;       ///< std. dev. of the rotation about the worst horizontal axis
   bool from_observations = false;  ///< Laplace fit (else the object's proposal_sigma)
 };
