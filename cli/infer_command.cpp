@@ -24,6 +24,7 @@
 #include "cli/load.hpp"
 #include "engine/ground/grounder.hpp"
 #include "engine/infer/inference.hpp"
+#include "engine/learn/probability_fit.hpp"
 #include "fmt/format.h"
 #include "grammar/parse.hpp"
 
@@ -219,6 +220,29 @@ int run_infer(const InferArgs& args) {
   if (setup->query_items == 0) {
     print_error(kCommand, "no query: give -q PREDICATES/ATOMS or --query-file FILE");
     return kBadInput;
+  }
+  if (!setup->model.probability_constraints.empty()) {
+    // ProbCog/pracmln `P(F) = p`: fit the constrained weights on the prior first.
+    if (setup_request.weight_split_clauses) {
+      print_error(kCommand,
+                  "probability constraints with --weight-split clauses are not "
+                  "supported yet");
+      return kBadInput;
+    }
+    engine::ProbabilityFitOptions fit_options;
+    fit_options.mcsat.sampler.seed = args.sampler.seed;
+    auto fit = engine::fit_probability_constraints(setup->model, fit_options, diags);
+    if (!fit) {
+      print_diagnostics(diags, sources, kCommand);
+      return kBadInput;
+    }
+    std::cerr << fmt::format(
+        "{}: note: {} probability constraint{} fitted ({}, {} weight update{}, max |P - p| = "
+        "{:.6f}{})\n",
+        kCommand, setup->model.probability_constraints.size(),
+        setup->model.probability_constraints.size() == 1 ? "" : "s",
+        fit->sampled ? "MC-SAT" : "exact", fit->updates, fit->updates == 1 ? "" : "s",
+        fit->max_deviation, fit->converged ? "" : ", not converged");
   }
   const engine::Model& model = setup->model;
 

@@ -60,9 +60,12 @@ struct Expr {
   double value = 0;        ///< Number
   std::string function;    ///< Call
   std::vector<Expr> args;  ///< operands / call arguments
+  /// Call "domSize" (ProbCog): the type whose domain size is the value; args empty.
+  std::string type_name;
   SourceLoc loc;
   friend bool operator==(const Expr& a, const Expr& b) {
-    return a.kind == b.kind && a.value == b.value && a.function == b.function && a.args == b.args;
+    return a.kind == b.kind && a.value == b.value && a.function == b.function && a.args == b.args &&
+           a.type_name == b.type_name;
   }
 };
 
@@ -95,9 +98,12 @@ struct PredicateDecl {
   std::string name;
   std::vector<ArgDecl> args;
   bool closed_world = false;  ///< Tuffy `*` prefix
+  /// pracmln `#fuzzy` before the declaration: atoms have truth degrees in [0, 1] (evidence).
+  bool fuzzy = false;
   SourceLoc loc;
   friend bool operator==(const PredicateDecl& a, const PredicateDecl& b) {
-    return a.name == b.name && a.args == b.args && a.closed_world == b.closed_world;
+    return a.name == b.name && a.args == b.args && a.closed_world == b.closed_world &&
+           a.fuzzy == b.fuzzy;
   }
 };
 
@@ -128,12 +134,19 @@ struct FormulaDecl {
   /// pracmln `#unique{+?a,+?b}` before the formula: `+` variables expanded to distinct values,
   /// each set once.
   std::vector<std::string> unique_variables;
+  /// ProbCog/pracmln `P(F) = p`: not a formula of the model but a constraint on the formula F
+  /// of the model (the one written the same): its weight is fitted so that P(F) = p
+  /// (has_weight and hard are false).
+  bool probability_constraint = false;
+  double probability = 0;
   Formula formula;
   SourceLoc loc;
   friend bool operator==(const FormulaDecl& a, const FormulaDecl& b) {
     return a.has_weight == b.has_weight && a.weight == b.weight && a.hard == b.hard &&
            a.fixed == b.fixed && a.weight_variable == b.weight_variable &&
-           a.unique_variables == b.unique_variables && a.formula == b.formula;
+           a.unique_variables == b.unique_variables &&
+           a.probability_constraint == b.probability_constraint && a.probability == b.probability &&
+           a.formula == b.formula;
   }
 };
 

@@ -4,6 +4,7 @@
 #include "grammar/dialect_syntax.hpp"
 
 #include <cctype>
+#include <cstdlib>
 #include <map>
 #include <set>
 
@@ -217,6 +218,35 @@ DialectShape find_dialect_shape(std::string_view s, StatementRange r) {
   }
   // `name:` (not `:-`, `:=`) at the start.
   std::size_t e = ident_end(s, r.begin, r.end);
+  // ProbCog/pracmln `P(F) = p`.
+  if (e == r.begin + 1 && s[r.begin] == 'P') {
+    std::size_t open = skip_space(s, e, r.end);
+    if (open < r.end && s[open] == '(') {
+      std::size_t depth = 0, k = open;
+      bool in_quote = false;
+      for (; k < r.end; ++k) {
+        if (s[k] == '"') in_quote = !in_quote;
+        if (in_quote) continue;
+        if (s[k] == '(') ++depth;
+        if (s[k] == ')' && --depth == 0) break;
+      }
+      std::size_t eq = k < r.end ? skip_space(s, k + 1, r.end) : r.end;
+      if (eq < r.end && s[eq] == '=' && (eq + 1 >= r.end || s[eq + 1] != '>')) {
+        out.kind = DialectShape::Kind::ProbabilityConstraint;
+        out.at = r.begin;
+        out.first = trimmed(s, open + 1, k);
+        out.second = trimmed(s, eq + 1, r.end);
+        const std::string text(s.substr(out.second.begin, out.second.end - out.second.begin));
+        char* end = nullptr;
+        const double p = text.empty() ? 0.0 : std::strtod(text.c_str(), &end);
+        if (!text.empty() && end == text.c_str() + text.size()) {
+          out.probability = p;
+          out.probability_text = text;
+        }
+        return out;
+      }
+    }
+  }
   if (e > r.begin && std::isdigit(static_cast<unsigned char>(s[r.begin])) == 0) {
     std::size_t c = skip_space(s, e, r.end);
     if (c < r.end && s[c] == ':' && (c + 1 >= r.end || (s[c + 1] != '-' && s[c + 1] != '='))) {
@@ -384,6 +414,60 @@ void complete_definitions(ast::MlnFile& file) {
         node(Kind::Implies, {head, join(Kind::Or, std::move(bodies), head.loc)}, head.loc);
     added.push_back(std::move(s));
   }
+  // LoMRF: the definitions of a head predicate that are missing are false. With heads such as
+  // `TerminatedAt(Loaded, t)` and `TerminatedAt(Alive, t)`, every other atom
+  // (`TerminatedAt(Dead, t)`) is false: `TerminatedAt(a1, a2) => a1 = Loaded v a1 = Alive`.
+  std::vector<std::string> preds;
+  std::map<std::string, std::vector<ast::Formula>> shapes;
+  for (const std::string& key : order) {
+    const ast::Formula& head = file.statements[groups[key].front()].formula.formula.children[1];
+    if (shapes[head.predicate].empty()) preds.push_back(head.predicate);
+    shapes[head.predicate].push_back(head);
+  }
+  for (const std::string& pred : preds) {
+    const std::vector<ast::Formula>& heads = shapes[pred];
+    const std::size_t n = heads.front().args.size();
+    std::vector<bool> constant_at(n, false);
+    for (const ast::Formula& h : heads) {
+      for (std::size_t j = 0; j < n && j < h.args.size(); ++j) {
+        constant_at[j] = constant_at[j] || h.args[j].kind == ast::Term::Kind::Constant;
+      }
+    }
+    std::vector<ast::Formula> cases;
+    bool covers_all = false;
+    const SourceLoc loc = heads.front().loc;
+    std::vector<ast::Term> vars;
+    for (std::size_t j = 0; j < n; ++j) {
+      ast::Term v;
+      v.kind = ast::Term::Kind::Variable;
+      v.name = "lomrf_a" + std::to_string(j + 1);
+      v.loc = loc;
+      vars.push_back(std::move(v));
+    }
+    for (const ast::Formula& h : heads) {
+      std::vector<ast::Formula> eqs;
+      for (std::size_t j = 0; j < n && j < h.args.size(); ++j) {
+        if (!constant_at[j] || h.args[j].kind != ast::Term::Kind::Constant) continue;
+        ast::Formula eq = node(Kind::Equal, {}, loc);
+        eq.args = {vars[j], h.args[j]};
+        eqs.push_back(std::move(eq));
+      }
+      // A head with no constant where the others have one: it defines every atom (LoMRF then
+      // generalizes the others, which ksmc does not do: the per-shape completions above stay).
+      if (eqs.empty()) covers_all = true;
+      cases.push_back(join(Kind::And, std::move(eqs), loc));
+    }
+    if (covers_all || cases.empty()) continue;
+    ast::Formula atom = heads.front();
+    atom.args = vars;
+    ast::Statement st;
+    st.kind = ast::Statement::Kind::Formula;
+    st.formula.hard = true;
+    st.formula.loc = loc;
+    st.formula.formula =
+        node(Kind::Implies, {std::move(atom), join(Kind::Or, std::move(cases), loc)}, loc);
+    added.push_back(std::move(st));
+  }
   for (ast::Statement& s : added) file.statements.push_back(std::move(s));
 }
 
@@ -414,6 +498,26 @@ bool has_prac_variable(const ast::Formula& f) {
   return false;
 }
 
+const ast::Term* first_prac_variable(const ast::Term& t) {
+  if (t.kind == ast::Term::Kind::Variable && t.exist_unique) return &t;
+  for (const ast::Term& a : t.args) {
+    if (const ast::Term* v = first_prac_variable(a)) return v;
+  }
+  return nullptr;
+}
+
+const ast::Term* first_prac_variable(const ast::Formula& f) {
+  for (const std::vector<ast::Term>* terms : {&f.args, &f.variables}) {
+    for (const ast::Term& t : *terms) {
+      if (const ast::Term* v = first_prac_variable(t)) return v;
+    }
+  }
+  for (const ast::Formula& c : f.children) {
+    if (const ast::Term* v = first_prac_variable(c)) return v;
+  }
+  return nullptr;
+}
+
 void prac_term(ast::Term& t) {
   if (t.kind == ast::Term::Kind::Variable && !t.exist_unique) t.kind = ast::Term::Kind::Constant;
   for (ast::Term& a : t.args) prac_term(a);
@@ -425,6 +529,17 @@ void prac_formula(ast::Formula& f) {
 }
 
 }  // namespace
+
+std::optional<std::pair<SourceLoc, std::string>> prac_variable_outside_pracmln(
+    const ast::MlnFile& file) {
+  for (const ast::Statement& s : file.statements) {
+    if (s.kind != ast::Statement::Kind::Formula) continue;
+    if (const ast::Term* v = first_prac_variable(s.formula.formula)) {
+      return std::make_pair(v->loc, v->name);
+    }
+  }
+  return std::nullopt;
+}
 
 void apply_prac_grammar(ast::MlnFile& file) {
   bool prac = false;

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "grammar/ast.hpp"
@@ -18,15 +19,18 @@
 namespace ksmc::grammar::detail {
 
 struct DialectShape {
-  enum class Kind { None, WeightVariable, Cardinality, DefiniteClause };
+  enum class Kind { None, WeightVariable, Cardinality, DefiniteClause, ProbabilityConstraint };
   Kind kind = Kind::None;
   std::size_t at = 0;  ///< offset of the construct (`conf:`, `|`, `:-`)
   std::string weight_variable;
   std::vector<std::string> variables;  ///< cardinality: the counted variables
   std::string relation;                ///< cardinality: "<=", ">=" or "="
   long long bound = 0;                 ///< cardinality: n
+  double probability = 0;              ///< probability constraint: p
+  std::string probability_text;        ///< p as written (empty when it is not a number)
   std::size_t bound_at = 0;            ///< offset of n
-  /// WeightVariable and Cardinality: the clause; DefiniteClause: `[w] head` and `body [.]`.
+  /// WeightVariable and Cardinality: the clause; DefiniteClause: `[w] head` and `body [.]`;
+  /// ProbabilityConstraint (`P(F) = p`): F, and p in `second`.
   StatementRange first, second;
 };
 
@@ -60,5 +64,10 @@ void complete_definitions(ast::MlnFile& file);
 /// pracmln's PRAC grammar: in a file whose formulas use `?x` variables, the other lower-case
 /// names in formulas are constants (`shape(?c, box)`).
 void apply_prac_grammar(ast::MlnFile& file);
+/// The first pracmln `?x` variable of the file's formulas (its location and name): in another
+/// dialect than pracmln that is an error, since the PRAC grammar changes what the file's other
+/// lower-case names mean.
+std::optional<std::pair<SourceLoc, std::string>> prac_variable_outside_pracmln(
+    const ast::MlnFile& file);
 
 }  // namespace ksmc::grammar::detail

@@ -43,6 +43,8 @@ struct MlnState {
   // pracmln `#unique{...}` / `#fixweight`: apply to the next formula.
   std::vector<std::string> next_unique;
   bool next_fixed = false;
+  // pracmln `#fuzzy`: applies to the next predicate declaration (where it was written).
+  std::optional<SourceLoc> next_fuzzy;
 };
 
 std::string canonical_name(const fs::path& p) {
@@ -129,12 +131,12 @@ void handle_directive(MlnState& st, std::uint32_t file, const std::string& text,
     st.next_fixed = true;
     return;
   }
-  if (word == "unique" || word == "fixweight") {
-    st.diags.error(loc, "pracmln '#" + word + "' needs --dialect pracmln");
+  if (word == "fuzzy" && pracmln) {
+    st.next_fuzzy = loc;
     return;
   }
-  if (word == "fuzzy") {
-    st.diags.error(loc, "pracmln '#fuzzy' (fuzzy-logic predicates) is not supported yet");
+  if (word == "unique" || word == "fixweight" || word == "fuzzy") {
+    st.diags.error(loc, "pracmln '#" + word + "' needs --dialect pracmln");
     return;
   }
   if (word != "include") {
@@ -203,6 +205,8 @@ void parse_statement(MlnState& st, const ParseContext& pc, const std::string& te
   if (detail::parse_predicate_decl(pc, first, last, s.predicate) &&
       st.declared.count(s.predicate.name) == 0) {
     st.declared.insert(s.predicate.name);
+    s.predicate.fuzzy = st.next_fuzzy.has_value();
+    st.next_fuzzy.reset();
     s.kind = ast::Statement::Kind::Predicate;
     st.out.statements.push_back(std::move(s));
     return;
@@ -217,6 +221,10 @@ void parse_statement(MlnState& st, const ParseContext& pc, const std::string& te
                             ", found '" + detail::token_at(text, p->first, r.end) + "'");
     }
   };
+  if (st.next_fuzzy) {
+    st.diags.error(*st.next_fuzzy, "'#fuzzy' must come right before a predicate declaration");
+    st.next_fuzzy.reset();
+  }
   bool is_formula = false;
   try {
     is_formula = detail::parse_formula_decl(pc, first, last, s.formula);
@@ -268,6 +276,11 @@ void parse_dialect_statement(MlnState& st, const ParseContext& pc, const std::st
   if (shape.kind == K::DefiniteClause && d != Dialect::Lomrf) {
     throw SyntaxError(at, "definite clauses (':-', LoMRF) need --dialect lomrf");
   }
+  if (shape.kind == K::ProbabilityConstraint && d != Dialect::Pracmln) {
+    throw SyntaxError(at,
+                      "probability constraints ('P(F) = p', ProbCog/pracmln) need --dialect "
+                      "pracmln");
+  }
   auto parse_part = [&](StatementRange part, const char* what) {
     if (part.begin >= part.end) throw SyntaxError(at, std::string("expected ") + what);
     if (auto e = detail::check_mln_statement(text, part, d)) {
@@ -292,6 +305,24 @@ void parse_dialect_statement(MlnState& st, const ParseContext& pc, const std::st
       return;
     }
     s.formula = std::move(*result.decl);
+  } else if (shape.kind == K::ProbabilityConstraint) {
+    s.formula = parse_part(shape.first, "a formula in 'P(...)'");
+    if (s.formula.has_weight || s.formula.hard) {
+      throw SyntaxError(at,
+                        "the formula of a probability constraint 'P(F) = p' takes no weight "
+                        "and no '.'");
+    }
+    const char* p_at = text.data() + shape.second.begin;
+    if (shape.probability_text.empty()) {
+      throw SyntaxError(p_at, "expected a probability after 'P(...) =', found '" +
+                                  detail::token_at(text, shape.second.begin, shape.second.end) +
+                                  "'");
+    }
+    if (!(shape.probability >= 0.0 && shape.probability <= 1.0)) {
+      throw SyntaxError(p_at, "probability " + shape.probability_text + " is not in [0, 1]");
+    }
+    s.formula.probability_constraint = true;
+    s.formula.probability = shape.probability;
   } else {
     s.formula = parse_part(shape.first, "a clause");
     if (shape.kind == K::WeightVariable) {
@@ -357,7 +388,12 @@ std::optional<ast::MlnFile> parse_mln_text(const std::string& name, std::string 
   st.include_stack.push_back(canonical_name(fs::path(name)));
   parse_source(st, id, fs::path(name).parent_path(), 0);
   if (options.dialect == Dialect::Lomrf) detail::complete_definitions(st.out);
-  if (options.dialect == Dialect::Pracmln) detail::apply_prac_grammar(st.out);
+  if (options.dialect == Dialect::Pracmln) {
+    detail::apply_prac_grammar(st.out);
+  } else if (auto v = detail::prac_variable_outside_pracmln(st.out)) {
+    diags.error(v->first,
+                "pracmln variable '?" + v->second + "' (PRAC grammar) needs --dialect pracmln");
+  }
   return std::move(st.out);
 }
 

@@ -12,7 +12,8 @@ namespace ksmc::grammar {
 namespace {
 
 std::string number_text(double v) {
-  if (std::isinf(v)) return v > 0 ? "1e999" : "-1e999";
+  // Parenthesized: `inf p(x)` would read as the declaration of a function p returning inf.
+  if (std::isinf(v)) return v > 0 ? "(inf)" : "(-inf)";
   char buf[64];
   auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);
@@ -45,6 +46,9 @@ std::string print_weighted(const ast::FormulaDecl& d) {
       out += (i == 0 ? "+?" : ", +?") + d.unique_variables[i];
     }
     out += "}\n";
+  }
+  if (d.probability_constraint) {
+    return "P(" + print_formula(d.formula) + ") = " + number_text(d.probability);
   }
   if (!d.weight_variable.empty()) out += d.weight_variable + ": ";
   if (d.has_weight) out += (d.fixed ? "@" : "") + print_expr(d.weight) + " ";
@@ -136,6 +140,7 @@ std::string print_expr(const ast::Expr& e) {
     case K::Div:
       return bin(" / ");
     case K::Call: {
+      if (e.function == "domSize" && e.args.empty()) return "domSize(" + e.type_name + ")";
       std::string out = e.function + "(";
       for (std::size_t i = 0; i < e.args.size(); ++i) {
         if (i > 0) out += ", ";
@@ -156,6 +161,7 @@ std::string print_mln(const ast::MlnFile& file) {
         break;
       case ast::Statement::Kind::Predicate: {
         const ast::PredicateDecl& p = s.predicate;
+        if (p.fuzzy) out += "#fuzzy\n";
         out += (p.closed_world ? "*" : "") + p.name + "(";
         for (std::size_t i = 0; i < p.args.size(); ++i) {
           if (i > 0) out += ", ";

@@ -252,13 +252,25 @@ std::optional<ScanError> check_mln_statement(std::string_view s, StatementRange 
       std::size_t k = ident_end(s, i, e);
       std::string_view word = s.substr(i, k - i);
       bool call = skip_space(s, k, e) < e && s[skip_space(s, k, e)] == '(';
-      if (call && word == "domSize") {
-        return ScanError{i, "'domSize()' in weights (ProbCog) is not supported yet"};
-      }
       if (call && word == "float") {
+        // pracmln writes Python: `float('inf')` (and `float('-inf')`) is an infinite weight;
+        // other Python expressions are not read.
+        std::size_t open = skip_space(s, k, e);
+        std::size_t close = s.find(')', open);
+        if (close != std::string_view::npos && close < e) {
+          std::string arg;
+          for (std::size_t q = open + 1; q < close; ++q) {
+            if (!is_space(s[q])) arg += s[q];
+          }
+          if (arg == "'inf'" || arg == "\"inf\"" || arg == "'-inf'" || arg == "\"-inf\"" ||
+              arg == "'+inf'" || arg == "\"+inf\"") {
+            i = close;
+            continue;
+          }
+        }
         return ScanError{i,
                          "Python expressions in weights ('float(...)', pracmln) are not "
-                         "supported yet"};
+                         "supported yet (only float('inf') and float('-inf') are read)"};
       }
       k = ident_tail(s, k, e);
       i = k - 1;

@@ -10,6 +10,7 @@ add_library(ksmc_learn
   discriminative.cpp
   perceptron.cpp
   learned_model.cpp
+  probability_fit.cpp
 )
 ksmc_target_defaults(ksmc_learn)
 target_include_directories(ksmc_learn SYSTEM PRIVATE ${LBFGSPP_INCLUDE_DIR})

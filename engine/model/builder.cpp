@@ -2,6 +2,8 @@
 // Alchemy semantics), then `*`/`+` expansion over the final domains; and resolve_query.
 #include "engine/model/builder.hpp"
 
+#include <algorithm>
+
 #include "engine/model/builder_internal.hpp"
 #include "fmt/format.h"
 
@@ -37,10 +39,36 @@ std::optional<BuiltModel> build_model(const ast::MlnFile& mln,
   std::vector<detail::PendingFormula> pending;
   pending.reserve(mln.statements.size());
   std::uint32_t source_index = 0;
+  // ProbCog/pracmln `P(F) = p`: the statement and the source index of the formula F.
+  std::vector<std::pair<const ast::FormulaDecl*, std::uint32_t>> constraints;
+  std::vector<const ast::FormulaDecl*> formula_decls;
   for (const ast::Statement& s : mln.statements) {
     if (s.kind != ast::Statement::Kind::Formula) continue;
+    if (s.formula.probability_constraint) {
+      constraints.emplace_back(&s.formula, 0);
+      continue;
+    }
+    formula_decls.push_back(&s.formula);
     auto f = detail::build_formula(ctx, s.formula, source_index++);
     if (f) pending.push_back(std::move(*f));
+  }
+  for (auto& [decl, index] : constraints) {
+    // ProbCog: the formula of the model written the same way (here: the same syntax tree).
+    auto same =
+        std::find_if(formula_decls.begin(), formula_decls.end(),
+                     [&](const ast::FormulaDecl* f) { return f->formula == decl->formula; });
+    if (same == formula_decls.end()) {
+      diags.error(decl->loc,
+                  "the formula of this probability constraint is not a formula of the "
+                  "model; write it also as a formula with a weight (e.g. '0 F'), "
+                  "whose weight is then fitted");
+      continue;
+    }
+    index = static_cast<std::uint32_t>(same - formula_decls.begin());
+    if ((*same)->hard) {
+      Diagnostic& d = diags.error(decl->loc, "a probability constraint on a hard formula");
+      d.notes.push_back({(*same)->loc, "the formula is hard here"});
+    }
   }
 
   BuiltModel out;
@@ -51,6 +79,10 @@ std::optional<BuiltModel> build_model(const ast::MlnFile& mln,
     }
   }
 
+  // The built-in successor functions over the final domains (only when all went well: a
+  // failed database was dropped above).
+  if (diags.error_count() == errors_before) detail::add_successor_atoms(ctx, out.databases);
+
   for (std::size_t p = 0; p < ctx.model.predicates.size(); ++p) {
     if (ctx.pred_used[p]) continue;
     const PredicateInfo& info = ctx.model.predicates[p];
@@ -58,11 +90,42 @@ std::optional<BuiltModel> build_model(const ast::MlnFile& mln,
                   fmt::format("predicate '{}' is declared but never used", info.name));
   }
 
+  // Weights with `domSize(t)` (ProbCog), now that the domains are final.
+  for (detail::PendingFormula& f : pending) {
+    if (!f.deferred_weight) continue;
+    auto w = detail::evaluate_weight(*f.deferred_weight, diags, &ctx.model);
+    if (w) detail::set_formula_weight(f, *w, f.deferred_weight->loc, diags);
+  }
+
   if (diags.error_count() > errors_before) return std::nullopt;
   ctx.model.formulas.reserve(pending.size());
   for (detail::PendingFormula& f : pending) {
     detail::expand_formula(ctx, std::move(f), ctx.model.formulas);
   }
+  for (const auto& [decl, index] : constraints) {
+    std::vector<std::uint32_t> copies;
+    for (std::uint32_t i = 0; i < ctx.model.formulas.size(); ++i) {
+      if (ctx.model.formulas[i].source_index == index) copies.push_back(i);
+    }
+    if (copies.size() != 1) {
+      diags.error(decl->loc, fmt::format("a probability constraint on a formula with {} copies "
+                                         "('+' or '*' expansion) is not supported yet",
+                                         copies.size()));
+      continue;
+    }
+    const Formula& f = ctx.model.formulas[copies[0]].formula;
+    const bool literal =
+        f.op == Formula::Op::Atom || (f.op == Formula::Op::Not && f.children.size() == 1 &&
+                                      f.children[0].op == Formula::Op::Atom);
+    if (!literal) {
+      diags.error(decl->loc,
+                  "a probability constraint on a formula other than an atom or a "
+                  "negated atom is not supported yet");
+      continue;
+    }
+    ctx.model.probability_constraints.push_back({copies[0], decl->probability, decl->loc});
+  }
+  if (diags.error_count() > errors_before) return std::nullopt;
   out.model = std::move(ctx.model);
   return out;
 }

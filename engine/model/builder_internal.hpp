@@ -37,6 +37,8 @@ struct PendingFormula {
   /// pracmln `#unique{+?a,+?b}`: `+` variables whose copies take distinct values, each set of
   /// values once (pracmln: itertools.combinations over the domain order).
   std::vector<std::uint32_t> unique_vars;
+  /// A weight with `domSize(t)` (ProbCog), evaluated once the domains are final.
+  std::optional<ast::Expr> deferred_weight;
 };
 
 class BuildContext {
@@ -61,6 +63,27 @@ class BuildContext {
   /// for a predicate that differs only by case). `what` prefixes the message ("", "evidence for ").
   std::optional<PredId> lookup_predicate(const std::string& name, SourceLoc loc,
                                          const std::string& what);
+  /// The built-in function n -> n + delta over the integer constants of `t` (LoMRF `t++` /
+  /// `t--`, Alchemy `succ`), created at its first use: the closed-world function predicate
+  /// `succ[t](value, arg)` (`pred[t]` for delta -1), whose true atoms add_successor_atoms
+  /// derives from the final domain.
+  PredId successor_predicate(TypeId t, int delta, SourceLoc use);
+  struct Successor {
+    PredId pred;
+    TypeId type;
+    int delta;
+  };
+  std::vector<Successor> successors;
+
+  /// pracmln `#fuzzy` predicates: the truth degree of each atom the evidence gives (a soft
+  /// value `0.2 is_a(S, C)`, 1 for a true atom, 0 for a false one), by predicate index; and
+  /// the database that gave them (fuzzy evidence in several databases is not supported yet).
+  std::unordered_map<std::uint32_t, std::vector<std::pair<std::vector<ConstId>, double>>>
+      fuzzy_degrees;
+  std::optional<std::size_t> fuzzy_database;  ///< index (in build order) of that database
+  SourceLoc fuzzy_first;                      ///< its first fuzzy atom
+  std::size_t databases_built = 0;
+
   /// Reports an arity mismatch with a note at the declaration; returns false when it mismatches.
   bool check_arity(PredId p, std::size_t given, SourceLoc loc, const std::string& what);
 
@@ -81,14 +104,31 @@ void add_predicate(BuildContext& ctx, const ast::PredicateDecl& decl);
 void add_function(BuildContext& ctx, const ast::FunctionDecl& decl);
 
 /// Evaluates a weight expression; nullopt after a located error. `log(0)` is -inf.
-std::optional<double> evaluate_weight(const ast::Expr& e, grammar::Diagnostics& diags);
+/// `domSize(t)` (ProbCog) is the size of t's domain in `domains` (an error without it).
+std::optional<double> evaluate_weight(const ast::Expr& e, grammar::Diagnostics& diags,
+                                      const Model* domains = nullptr);
+/// True when the expression has a `domSize(t)`, so it is evaluated after the evidence.
+bool uses_domain_size(const ast::Expr& e);
+/// Sets the weight of a built formula: a finite weight as it is, +inf makes it hard, -inf
+/// makes its negation hard. False (after a located error) for NaN.
+bool set_formula_weight(PendingFormula& pending, double w, SourceLoc loc,
+                        grammar::Diagnostics& diags);
 
 /// Type-checks one formula statement (types, constants into domains, weight).
 std::optional<PendingFormula> build_formula(BuildContext& ctx, const ast::FormulaDecl& decl,
                                             std::uint32_t source_index);
 /// `*` then `+` expansion into the final formulas, appended to `out`; a `+` variable over an
-/// empty domain gives no copies and a warning (`empty-expansion`).
+/// empty domain gives no copies and a warning (`empty-expansion`). Then pracmln `#fuzzy`
+/// atoms (positive literals of a conjunction) are expanded over their evidence atoms: one copy
+/// per binding with a degree above 0, weighted by the formula's weight times the smallest
+/// degree of its fuzzy atoms (pracmln's fuzzy conjunction is the minimum), the fuzzy atoms
+/// removed.
 void expand_formula(BuildContext& ctx, PendingFormula&& pending, std::vector<WeightedFormula>& out);
+
+/// The true atoms of the built-in successor functions (BuildContext::successors) over the
+/// final domains, appended to every database (one database is made when there is none):
+/// `succ[t](m, n)` for every pair of constants of t named by integers with m = n + delta.
+void add_successor_atoms(BuildContext& ctx, std::vector<Database>& databases);
 
 /// One evidence database; nullopt when it had errors.
 std::optional<Database> build_database(BuildContext& ctx, const ast::Database& db);

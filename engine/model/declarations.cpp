@@ -198,10 +198,31 @@ void add_function(BuildContext& ctx, const ast::FunctionDecl& decl) {
   ctx.pred_used.push_back(true);
 }
 
+PredId BuildContext::successor_predicate(TypeId t, int delta, SourceLoc use) {
+  for (const Successor& s : successors) {
+    if (s.type == t && s.delta == delta) return s.pred;
+  }
+  PredicateInfo info;
+  // Not a name a file can write, so it cannot clash with a declared predicate.
+  info.name = fmt::format("{}[{}]", delta > 0 ? "succ" : "pred", model.type(t).name);
+  info.function = true;
+  info.closed_world_decl = true;
+  info.decl = use;
+  info.arg_types = {t, t};
+  info.arg_constraints = {ArgConstraint::AtMostOne, ArgConstraint::None};
+  PredId id = make_id<PredId>(model.predicates.size());
+  model.predicate_index.emplace(info.name, id);
+  model.predicates.push_back(std::move(info));
+  pred_used.push_back(true);
+  successors.push_back({id, t, delta});
+  return id;
+}
+
 void add_predicate(BuildContext& ctx, const ast::PredicateDecl& decl) {
   PredicateInfo info;
   info.name = decl.name;
   info.closed_world_decl = decl.closed_world;
+  info.fuzzy = decl.fuzzy;
   // Tuffy and RockIt: a predicate declared without `*` is open-world even with evidence.
   const grammar::Dialect d = ctx.options().dialect;
   info.open_world_decl =

@@ -1,7 +1,10 @@
 // Evidence databases (DESIGN.md "Language" .db and "Semantics" world assumptions): atoms checked
 // against the declarations, constants into domains, contradictions reported.
 #include <cctype>
+#include <charconv>
+#include <limits>
 #include <map>
+#include <unordered_map>
 
 #include "engine/model/builder_internal.hpp"
 #include "fmt/format.h"
@@ -185,6 +188,30 @@ std::optional<Database> build_database(BuildContext& ctx, const ast::Database& d
         atom.soft_probability = a.probability;
       }
     }
+    if (info.fuzzy) {
+      // pracmln #fuzzy: a truth degree, not an atom of the network.
+      if (ctx.fuzzy_database && *ctx.fuzzy_database != ctx.databases_built) {
+        Diagnostic& d = ctx.diags().error(a.loc,
+                                          "fuzzy evidence (pracmln #fuzzy) in several "
+                                          "databases is not supported yet");
+        d.notes.push_back({ctx.fuzzy_first, "fuzzy evidence of an earlier database"});
+        ok = false;
+        continue;
+      }
+      if (atom.truth == EvidenceAtom::Truth::Unknown && !atom.soft_probability) {
+        ctx.diags().error(a.loc, fmt::format("the degree of the fuzzy atom {} cannot be unknown",
+                                             atom_text(info.name, names)));
+        ok = false;
+        continue;
+      }
+      if (!ctx.fuzzy_database) ctx.fuzzy_first = a.loc;
+      ctx.fuzzy_database = ctx.databases_built;
+      const double degree = atom.soft_probability                     ? *atom.soft_probability
+                            : atom.truth == EvidenceAtom::Truth::True ? 1.0
+                                                                      : 0.0;
+      ctx.fuzzy_degrees[index(*p)].emplace_back(atom.args, degree);
+      continue;
+    }
     auto key = std::make_pair(index(*p), atom.args);
     auto [it, fresh] = index_of.emplace(key, out.atoms.size());
     if (!fresh) {
@@ -207,8 +234,42 @@ std::optional<Database> build_database(BuildContext& ctx, const ast::Database& d
     if (seen[p] && only_false[p]) out.declared_closed.push_back(make_id<PredId>(p));
   }
   if (!check_mutex(ctx, out)) ok = false;
+  ++ctx.databases_built;
   if (!ok) return std::nullopt;
   return out;
+}
+
+void add_successor_atoms(BuildContext& ctx, std::vector<Database>& databases) {
+  if (ctx.successors.empty()) return;
+  std::vector<EvidenceAtom> atoms;
+  for (const BuildContext::Successor& s : ctx.successors) {
+    const TypeInfo& type = ctx.model.type(s.type);
+    std::unordered_map<long long, ConstId> by_value;
+    std::vector<std::pair<long long, ConstId>> values;  // domain order, for a stable result
+    for (ConstId c : type.domain) {
+      const std::string& name = ctx.model.constants.name(c);
+      long long v = 0;
+      auto [end, ec] = std::from_chars(name.data(), name.data() + name.size(), v);
+      if (ec != std::errc() || end != name.data() + name.size()) continue;
+      if (by_value.emplace(v, c).second) values.emplace_back(v, c);
+    }
+    for (auto [v, c] : values) {
+      if ((s.delta > 0 && v == std::numeric_limits<long long>::max()) ||
+          (s.delta < 0 && v == std::numeric_limits<long long>::min())) {
+        continue;
+      }
+      auto next = by_value.find(v + s.delta);
+      if (next == by_value.end()) continue;  // the last point has no successor
+      EvidenceAtom a;
+      a.pred = s.pred;
+      a.args = {next->second, c};
+      a.truth = EvidenceAtom::Truth::True;
+      a.loc = ctx.model.predicate(s.pred).decl;
+      atoms.push_back(std::move(a));
+    }
+  }
+  if (databases.empty()) databases.emplace_back();
+  for (Database& db : databases) db.atoms.insert(db.atoms.end(), atoms.begin(), atoms.end());
 }
 
 }  // namespace ksmc::engine::detail

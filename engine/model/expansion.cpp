@@ -9,6 +9,8 @@
 
 namespace ksmc::engine::detail {
 
+void expand_plain(BuildContext& ctx, PendingFormula&& pending, std::vector<WeightedFormula>& out);
+
 namespace {
 
 Formula& at_path(Formula& f, const std::vector<std::uint32_t>& path) {
@@ -52,10 +54,114 @@ void append_expansion(std::string& s, const std::string& part) {
   s += part;
 }
 
+bool mentions_fuzzy(const Model& m, const Formula& f) {
+  if (f.op == Formula::Op::Atom && m.predicate(f.pred).fuzzy) return true;
+  for (const Formula& c : f.children) {
+    if (mentions_fuzzy(m, c)) return true;
+  }
+  return false;
+}
+
+/// pracmln `#fuzzy` (FuzzyLogic: a conjunction's truth is the minimum of its children's): the
+/// copies of `wf`, one per binding of its fuzzy atoms to evidence atoms of degree > 0, each
+/// weighted by wf's weight times the smallest degree, the fuzzy atoms removed. Errors for what
+/// is not supported yet (a fuzzy atom other than a positive literal of a top-level
+/// conjunction, a hard formula).
+void expand_fuzzy(BuildContext& ctx, WeightedFormula&& wf, std::vector<WeightedFormula>& out) {
+  const Model& m = ctx.model;
+  std::vector<Formula> literals;
+  if (wf.formula.op == Formula::Op::And) {
+    literals = wf.formula.children;
+  } else {
+    literals.push_back(wf.formula);
+  }
+  std::vector<const Formula*> fuzzy;
+  std::vector<Formula> rest;
+  for (const Formula& l : literals) {
+    if (l.op == Formula::Op::Atom && m.predicate(l.pred).fuzzy) {
+      fuzzy.push_back(&l);
+    } else if (mentions_fuzzy(m, l)) {
+      ctx.diags().error(l.loc,
+                        "a fuzzy atom (pracmln #fuzzy) other than a positive literal of a "
+                        "conjunction is not supported yet");
+      return;
+    } else {
+      rest.push_back(l);
+    }
+  }
+  if (wf.hard) {
+    ctx.diags().error(wf.loc,
+                      "a hard formula with fuzzy atoms (pracmln #fuzzy) is not "
+                      "supported yet");
+    return;
+  }
+  struct Partial {
+    std::vector<std::optional<ConstId>> value;  ///< per variable
+    double degree = 1.0;
+  };
+  std::vector<Partial> partials{
+      Partial{std::vector<std::optional<ConstId>>(wf.variables.size()), 1.0}};
+  static const std::vector<std::pair<std::vector<ConstId>, double>> kNone;
+  for (const Formula* atom : fuzzy) {
+    auto it = ctx.fuzzy_degrees.find(index(atom->pred));
+    const auto& given = it == ctx.fuzzy_degrees.end() ? kNone : it->second;
+    std::vector<Partial> next;
+    for (const Partial& p : partials) {
+      for (const auto& [args, degree] : given) {
+        if (degree <= 0.0) continue;  // min(0, ...) = 0: the grounding contributes nothing
+        Partial q = p;
+        bool match = true;
+        for (std::size_t i = 0; i < args.size() && match; ++i) {
+          const Term& t = atom->terms[i];
+          if (t.kind == Term::Kind::Constant) {
+            match = make_id<ConstId>(t.id) == args[i];
+          } else if (q.value[t.id]) {
+            match = *q.value[t.id] == args[i];
+          } else {
+            q.value[t.id] = args[i];
+          }
+        }
+        if (!match) continue;
+        q.degree = std::min(q.degree, degree);
+        next.push_back(std::move(q));
+      }
+    }
+    partials = std::move(next);
+  }
+  for (const Partial& p : partials) {
+    if (rest.empty()) break;  // only fuzzy atoms: a constant feature, no effect on any world
+    WeightedFormula copy = wf;
+    copy.formula = rest.size() == 1 ? rest[0] : wf.formula;
+    if (rest.size() > 1) copy.formula.children = rest;
+    std::vector<std::uint32_t> bound;
+    std::vector<std::string> parts;
+    for (std::uint32_t v = 0; v < p.value.size(); ++v) {
+      if (!p.value[v]) continue;
+      substitute(copy.formula, v, *p.value[v]);
+      bound.push_back(v);
+      parts.push_back(fmt::format("{}={}", wf.variables[v].name, m.constants.name(*p.value[v])));
+    }
+    copy.weight = wf.weight * p.degree;
+    append_expansion(copy.expansion, fmt::format("fuzzy({})={}", fmt::join(parts, ","), p.degree));
+    drop_variables(copy, bound);
+    out.push_back(std::move(copy));
+  }
+}
+
 }  // namespace
 
 void expand_formula(BuildContext& ctx, PendingFormula&& pending,
                     std::vector<WeightedFormula>& out) {
+  if (mentions_fuzzy(ctx.model, pending.wf.formula)) {
+    std::vector<WeightedFormula> copies;
+    expand_plain(ctx, std::move(pending), copies);
+    for (WeightedFormula& wf : copies) expand_fuzzy(ctx, std::move(wf), out);
+    return;
+  }
+  expand_plain(ctx, std::move(pending), out);
+}
+
+void expand_plain(BuildContext& ctx, PendingFormula&& pending, std::vector<WeightedFormula>& out) {
   if (pending.weight_var && std::find(pending.plus_vars.begin(), pending.plus_vars.end(),
                                       *pending.weight_var) == pending.plus_vars.end()) {
     pending.plus_vars.push_back(*pending.weight_var);

@@ -199,10 +199,12 @@ class Converter {
   Term term_of(const ast::Term& t, std::optional<TypeId> type) {
     switch (t.kind) {
       case ast::Term::Kind::Function:
-        if (t.name == "++" || t.name == "--") {
-          fail(t.loc, fmt::format("successor term '{}{}' (LoMRF) is not supported yet",
-                                  t.args.empty() ? "" : t.args[0].name, t.name));
-          return Term::constant(ctx_.model.constants.intern(t.name));
+        // LoMRF `t++` / `t--`, Alchemy's internal `succ(t)` (unless the model declares its own
+        // `succ`): the successor / predecessor in an integer domain.
+        if (t.name == "++" || t.name == "--")
+          return successor_term(t, type, t.name == "++" ? 1 : -1);
+        if (t.name == "succ" && !ctx_.model.find_predicate(t.name)) {
+          return successor_term(t, type, 1);
         }
         return function_term(t, type);
       case ast::Term::Kind::Constant: {
@@ -279,6 +281,32 @@ class Converter {
       }
       return Term::constant(ctx_.model.constants.intern(t.name));
     }
+    return function_literal(t, type, *p);
+  }
+
+  /// `t++`, `t--`, `succ(t)`: a function term of the built-in function n -> n + delta over the
+  /// integer constants of the argument's type (BuildContext::successor_predicate); the last
+  /// (first) point has no successor (predecessor), so such groundings are dropped, as for a
+  /// function without a mapping.
+  Term successor_term(const ast::Term& t, std::optional<TypeId> type, int delta) {
+    const std::string shown = t.name == "succ"
+                                  ? std::string("succ(...)")
+                                  : (t.args.empty() ? std::string() : t.args[0].name) + t.name;
+    if (t.args.size() != 1) {
+      fail(t.loc, fmt::format("'{}' takes 1 argument but is given {}", t.name, t.args.size()));
+      return Term::constant(ctx_.model.constants.intern(t.name));
+    }
+    if (!type) {
+      fail(t.loc, fmt::format("the type of '{}' is not known here; use it as an argument of a "
+                              "predicate",
+                              shown));
+      return Term::constant(ctx_.model.constants.intern(t.name));
+    }
+    return function_literal(t, type, ctx_.successor_predicate(*type, delta, t.loc));
+  }
+
+  Term function_literal(const ast::Term& t, std::optional<TypeId> type, PredId pred) {
+    const std::optional<PredId> p = pred;
     const PredicateInfo info = ctx_.model.predicate(*p);
     if (info.arity() != t.args.size() + 1) {
       Diagnostic& d = ctx_.diags().error(
@@ -299,7 +327,8 @@ class Converter {
       if (a.kind == Term::Kind::Variable && info_[a.id].bound) local = true;
       lit.terms.push_back(a);
     }
-    const std::uint32_t v = new_variable(fmt::format("fv{}_{}", ++function_vars_, t.name));
+    const std::string fname = t.name == "++" ? "succ" : t.name == "--" ? "pred" : t.name;
+    const std::uint32_t v = new_variable(fmt::format("fv{}_{}", ++function_vars_, fname));
     VarInfo& vi = info_[v];
     vi.type = info.arg_types[0];
     vi.typed_at = t.loc;
@@ -455,34 +484,42 @@ std::optional<PendingFormula> build_formula(BuildContext& ctx, const ast::Formul
     wf.text = print_formula(ctx.model, wf);
     return pending;
   }
-  if (decl.has_weight && !decl.hard) {
+  if (decl.has_weight && !decl.hard && uses_domain_size(decl.weight)) {
+    pending.deferred_weight = decl.weight;  // needs the final domains
+  } else if (decl.has_weight && !decl.hard) {
     auto w = evaluate_weight(decl.weight, ctx.diags());
-    if (!w) {
-      weight_ok = false;
-    } else if (std::isnan(*w)) {
-      ctx.diags().error(decl.weight.loc, "weight is not a number");
-      weight_ok = false;
-    } else if (std::isinf(*w)) {
-      // +inf: a hard formula; -inf (log(0)): the formula is hard false, i.e. its negation hard.
-      wf.hard = true;
-      if (*w < 0) {
-        Formula neg;
-        neg.op = Op::Not;
-        neg.loc = wf.formula.loc;
-        neg.children.push_back(std::move(wf.formula));
-        wf.formula = std::move(neg);
-        // A `*` atom is now one level deeper.
-        for (auto& path : pending.star_paths) path.insert(path.begin(), 0);
-      }
-    } else {
-      wf.weight = *w;
-    }
+    weight_ok = w && set_formula_weight(pending, *w, decl.weight.loc, ctx.diags());
   } else if (!decl.has_weight) {
     wf.weight = ctx.options().default_weight;
   }
   if (conv.failed() || !weight_ok) return std::nullopt;
   wf.text = print_formula(ctx.model, wf);
   return pending;
+}
+
+bool set_formula_weight(PendingFormula& pending, double w, SourceLoc loc,
+                        grammar::Diagnostics& diags) {
+  WeightedFormula& wf = pending.wf;
+  if (std::isnan(w)) {
+    diags.error(loc, "weight is not a number");
+    return false;
+  }
+  if (!std::isinf(w)) {
+    wf.weight = w;
+    return true;
+  }
+  // +inf: a hard formula; -inf (log(0)): the formula is hard false, i.e. its negation hard.
+  wf.hard = true;
+  if (w < 0) {
+    Formula neg;
+    neg.op = Op::Not;
+    neg.loc = wf.formula.loc;
+    neg.children.push_back(std::move(wf.formula));
+    wf.formula = std::move(neg);
+    // A `*` atom is now one level deeper.
+    for (auto& path : pending.star_paths) path.insert(path.begin(), 0);
+  }
+  return true;
 }
 
 }  // namespace ksmc::engine::detail

@@ -51,6 +51,9 @@ struct PredicateInfo {
   /// f(value, args...) whose true atoms are the `.db` mappings `value = f(args)`; a formula's
   /// function term f(x) is a fresh variable v with the antecedent f(v, x) (see builder.hpp).
   bool function = false;
+  /// pracmln `#fuzzy`: the atoms have truth degrees in [0, 1], given by the evidence; formulas
+  /// with such atoms are expanded over them (see builder.hpp, docs/dialects.md).
+  bool fuzzy = false;
   SourceLoc decl;
   [[nodiscard]] std::size_t arity() const { return arg_types.size(); }
   [[nodiscard]] bool has_mutex() const {
@@ -119,11 +122,21 @@ struct WeightedFormula {
   std::string text;                ///< the formula as written (normalized spacing), for messages
 };
 
+/// ProbCog/pracmln `P(F) = p` (docs/dialects.md): the weight of formulas[formula] is to be
+/// fitted so that the prior probability (no evidence) of F, grounded at the first constant of
+/// each variable's type, is p (engine/learn/probability_fit.hpp does it).
+struct ProbabilityConstraint {
+  std::uint32_t formula = 0;  ///< index into Model::formulas
+  double probability = 0;
+  SourceLoc loc;  ///< the `P(...)` statement
+};
+
 struct Model {
   ConstantTable constants;
   std::vector<TypeInfo> types;
   std::vector<PredicateInfo> predicates;
   std::vector<WeightedFormula> formulas;
+  std::vector<ProbabilityConstraint> probability_constraints;
 
   [[nodiscard]] std::optional<PredId> find_predicate(std::string_view name) const;
   [[nodiscard]] std::optional<TypeId> find_type(std::string_view name) const;

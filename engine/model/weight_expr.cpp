@@ -13,12 +13,31 @@ std::string number_text(double v) { return fmt::format("{}", v); }
 
 }  // namespace
 
-std::optional<double> evaluate_weight(const ast::Expr& e, grammar::Diagnostics& diags) {
+bool uses_domain_size(const ast::Expr& e) {
+  if (e.kind == ast::Expr::Kind::Call && e.function == "domSize" && e.args.empty()) return true;
+  for (const ast::Expr& a : e.args) {
+    if (uses_domain_size(a)) return true;
+  }
+  return false;
+}
+
+std::optional<double> evaluate_weight(const ast::Expr& e, grammar::Diagnostics& diags,
+                                      const Model* domains) {
   using Kind = ast::Expr::Kind;
   if (e.kind == Kind::Number) return e.value;
+  if (e.kind == Kind::Call && e.function == "domSize" && e.args.empty()) {
+    // ProbCog: the number of constants of the type (after the evidence is read).
+    auto t = domains ? domains->find_type(e.type_name) : std::nullopt;
+    if (!t) {
+      diags.error(e.loc,
+                  fmt::format("unknown type '{}' in 'domSize({})'", e.type_name, e.type_name));
+      return std::nullopt;
+    }
+    return static_cast<double>(domains->type(*t).domain.size());
+  }
   std::vector<double> args;
   for (const ast::Expr& a : e.args) {
-    auto v = evaluate_weight(a, diags);
+    auto v = evaluate_weight(a, diags, domains);
     if (!v) return std::nullopt;
     args.push_back(*v);
   }
@@ -66,7 +85,7 @@ std::optional<double> evaluate_weight(const ast::Expr& e, grammar::Diagnostics& 
         return std::exp(args[0]);
       }
       diags.error(e.loc, fmt::format("unknown function '{}' in weight expression (known: log, "
-                                     "logx, exp)",
+                                     "logx, exp, domSize)",
                                      f));
       return std::nullopt;
     }

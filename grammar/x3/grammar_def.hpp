@@ -499,11 +499,47 @@ auto const set_inf = [](auto& ctx) {
   e.value = std::numeric_limits<double>::infinity();
   _val(ctx) = std::move(e);
 };
+/// pracmln's Python weights `float('inf')`, `float('-inf')` (the scanner admits no other
+/// `float(...)`): +inf, and -inf as the negation of inf (as `-inf` is written).
+struct float_inf_symbols : x3::symbols<bool> {
+  float_inf_symbols() {
+    add("'inf'", false)("\"inf\"", false)("'+inf'", false)("\"+inf\"", false);
+    add("'-inf'", true)("\"-inf\"", true);
+  }
+};
+inline float_inf_symbols const float_inf_sym;
+auto const set_float_inf = [](auto& ctx) {
+  auto& a = _attr(ctx);
+  ast::Expr e;
+  e.kind = ast::Expr::Kind::Number;
+  e.loc = pctx(ctx).loc(at_c<0>(a));
+  e.value = std::numeric_limits<double>::infinity();
+  if (at_c<1>(a)) {
+    ast::Expr n;
+    n.kind = ast::Expr::Kind::Neg;
+    n.loc = e.loc;
+    n.args.push_back(std::move(e));
+    e = std::move(n);
+  }
+  _val(ctx) = std::move(e);
+};
+/// ProbCog `domSize(type)`: the size of the type's domain (evaluated by the model builder).
+auto const set_domsize = [](auto& ctx) {
+  auto& a = _attr(ctx);
+  ast::Expr e;
+  e.kind = ast::Expr::Kind::Call;
+  e.loc = pctx(ctx).loc(at_c<0>(a));
+  e.function = "domSize";
+  e.type_name = std::move(at_c<1>(a));
+  _val(ctx) = std::move(e);
+};
 // A number glued to identifier characters is a constant (`0_0_`, `8x`), not a weight.
 auto const factor_def =
     nest[(pos >> x3::lexeme[weight_number >> !id_char])[set_number_expr] |
-         (pos >> kw("inf") >> !x3::lit('('))[set_inf] | (pos >> '-' >> factor)[set_neg] |
-         ('+' >> factor)[pass_expr] |
+         (pos >> kw("inf") >> !x3::lit('('))[set_inf] |
+         (pos >> kw("float") >> '(' >> x3::lexeme[float_inf_sym] >> ')')[set_float_inf] |
+         (pos >> kw("domSize") >> '(' >> ident >> ')')[set_domsize] |
+         (pos >> '-' >> factor)[set_neg] | ('+' >> factor)[pass_expr] |
          (pos >> x3::lexeme[function_sym >> !id_char] >> '(' >> (expr % ',') >> ')')[set_call] |
          ('(' >> expr >> ')')[pass_expr]];
 

@@ -35,19 +35,20 @@ const std::map<std::string, std::string>& expected_rejections() {
        "definite clauses"},
       {"lomrf/Examples/Weight_Learning/Activity_Recognition/theory.mln", "successor terms"},
       {"lomrf/Examples/Weight_Learning/Car_Traffic/traffic.mln", "successor terms"},
-      // pracmln: Python weight -float('inf'), #unique, #fuzzy, #fixweight, P(F) = p.
-      {"pracmln/hmm/mlns/hmm.mln", "Python expressions"},
+      // pracmln: ?x variables (PRAC grammar), #unique, #fuzzy, #fixweight, P(F) = p.
+      {"pracmln/hmm/mlns/alternative.mln", "pracmln variable '?t'"},
+      {"pracmln/object-recognition/mlns/learnt.cll.scenes-new-object-detection.mln",
+       "pracmln variable '?c'"},
       {"pracmln/object-recognition/mlns/object-detection.mln", "'#unique'"},
       {"pracmln/taxonomies/mlns/senses_and_roles.mln", "'#fuzzy'"},
       {"pracmln/taxonomies/mlns/wts.learned.taxonomy.mln", "'#fuzzy'"},
       {"pracmln/vegetarians/mlns/vegetarian-motivation-probconstraints.mln", "'#fixweight'"},
       {"pracmln/vegetarians/mlns/vegetarian-motivation-probconstraints2.mln",
        "probability constraints"},
-      // ProbCog: probability constraints, domSize() weights, $variables and count().
+      // ProbCog: probability constraints, $variables and count().
       {"probcog/test_probConstraints_prior/autocorr-explicit.mln", "probability constraints"},
       {"probcog/test_probConstraints_prior/autocorr.mln", "probability constraints"},
       {"probcog/test_probConstraints_prior/simple.mln", "probability constraints"},
-      {"probcog/test_student_course/student_course2.a.mln", "'domSize()'"},
       {"probcog/test_student_course/student_course2_simLearned.mln", "count constraints"},
       {"probcog/vegetarians/vegetarian-motivation-probconstraints.mln", "probability constraints"},
       {"probcog/vegetarians/vegetarian-motivation-probconstraints2.mln", "probability constraints"},

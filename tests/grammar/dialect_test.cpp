@@ -129,5 +129,47 @@ TEST(PracmlnSyntax, PracGrammarConstantsUniqueAndFixweight) {
   EXPECT_NE(a.rendered.find("needs --dialect pracmln"), std::string::npos);
 }
 
+TEST(ProbcogSyntax, ProbabilityConstraint) {
+  auto r =
+      parse_mln("attr(object)\n0 attr(x)\nP(attr(x)) = 0.4\nP(!attr(A))=.25\n", Dialect::Pracmln);
+  EXPECT_EQ(r.rendered, "");
+  const ast::FormulaDecl& c = decl_at(r, 1);
+  EXPECT_TRUE(c.probability_constraint);
+  EXPECT_FALSE(c.has_weight);
+  EXPECT_DOUBLE_EQ(c.probability, 0.4);
+  EXPECT_EQ(c.formula, decl_at(r).formula);  // the constraint names the formula `attr(x)`
+  EXPECT_EQ(print_mln(r.file), "attr(object)\n0 attr(x)\nP(attr(x)) = 0.4\nP(!attr(A)) = 0.25\n");
+  auto again = parse_mln(print_mln(r.file), Dialect::Pracmln);
+  EXPECT_EQ(again.rendered, "");
+  EXPECT_EQ(again.file, r.file);
+  auto alchemy = parse_mln("attr(object)\n0 attr(x)\nP(attr(x)) = 0.4\n");
+  EXPECT_NE(alchemy.rendered.find("need --dialect pracmln"), std::string::npos);
+  auto range = parse_mln("attr(object)\nP(attr(x)) = 1.5\n", Dialect::Pracmln);
+  EXPECT_NE(range.rendered.find("probability 1.5 is not in [0, 1]"), std::string::npos);
+  auto weighted = parse_mln("attr(object)\nP(2 attr(x)) = 0.5\n", Dialect::Pracmln);
+  EXPECT_NE(weighted.rendered.find("takes no weight"), std::string::npos);
+}
+
+TEST(ProbcogSyntax, DomSizeAndPythonInfinity) {
+  auto r =
+      parse_mln("p(t)\n1 + 2 * domSize(t) p(x)\n-float('inf') p(x) ^ p(y)\nfloat(\"inf\") p(x)\n",
+                Dialect::Pracmln);
+  EXPECT_EQ(r.rendered, "");
+  const ast::Expr& w = decl_at(r).weight;
+  ASSERT_EQ(w.args.size(), 2u);
+  const ast::Expr& d = w.args[1].args[1];
+  EXPECT_EQ(d.function, "domSize");
+  EXPECT_EQ(d.type_name, "t");
+  EXPECT_EQ(print_expr(w), "(1 + (2 * domSize(t)))");
+  EXPECT_EQ(decl_at(r, 1).weight.kind, ast::Expr::Kind::Neg);
+  EXPECT_EQ(print_expr(decl_at(r, 2).weight), "(inf)");
+  auto again = parse_mln(print_mln(r.file), Dialect::Pracmln);
+  EXPECT_EQ(again.rendered, "");
+  EXPECT_EQ(print_mln(again.file), print_mln(r.file));
+  EXPECT_EQ(again.file, r.file);
+  auto other = parse_mln("p(t)\nfloat(2) p(x)\n", Dialect::Pracmln);
+  EXPECT_NE(other.rendered.find("only float('inf') and float('-inf') are read"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace ksmc::grammar

@@ -102,8 +102,10 @@ INSTANTIATE_TEST_SUITE_P(
                     "test.mln:3:10: error: definite clauses (':-', LoMRF) need --dialect "
                     "lomrf\n"},
         Unsupported{"P(p(A)) = 0.4",
-                    "test.mln:3:1: error: probability constraints ('P(F) = p', pracmln/ProbCog) "
-                    "are not supported yet\n"},
+                    "test.mln:3:1: error: probability constraints ('P(F) = p', ProbCog/pracmln) "
+                    "need --dialect pracmln\n"},
+        Unsupported{"#fuzzy\nr(t)",
+                    "test.mln:3:1: error: pracmln '#fuzzy' needs --dialect pracmln\n"},
         Unsupported{"#unique{+?a,+?b}",
                     "test.mln:3:1: error: pracmln '#unique' needs --dialect pracmln\n"},
         Unsupported{"#fixweight",
@@ -123,12 +125,9 @@ INSTANTIATE_TEST_SUITE_P(
         Unsupported{"count(q(x,y)|x)=6.",
                     "test.mln:3:1: error: count constraints ('count(...) = n', ProbCog) are not "
                     "supported yet\n"},
-        Unsupported{"1+domSize(t) p(x)",
-                    "test.mln:3:3: error: 'domSize()' in weights (ProbCog) is not supported "
-                    "yet\n"},
-        Unsupported{"-float('inf') p(x)",
-                    "test.mln:3:2: error: Python expressions in weights ('float(...)', pracmln) "
-                    "are not supported yet\n"},
+        Unsupported{"float(2) p(x)",
+                    "test.mln:3:1: error: Python expressions in weights ('float(...)', pracmln) "
+                    "are not supported yet (only float('inf') and float('-inf') are read)\n"},
         Unsupported{"q(x, y!)",
                     "test.mln:3:7: error: '!' after a formula argument (Alchemy's 'p(x, y!)' "
                     "shorthand) is not supported yet; declare the argument with '!' instead\n"},

@@ -32,7 +32,6 @@ const char* const kFormulas[] = {
     "x =/= y",
     "s(x, +y) ^ *p(x)",
     "*p(x) v *q(x)",
-    "s(?c, +?s)",
     "s(\"quoted const\", 42)",
     "s(motherOf(x), y) => p(x)",
     "motherOf(x) = y",
@@ -61,6 +60,22 @@ TEST(Print, FormulaRoundTripBothDialects) {
       }
     }
   }
+}
+
+TEST(Print, PracmlnVariablesRoundTripInPracmln) {
+  // `?x` is pracmln's (PRAC grammar: the file's other lower-case names are constants); in
+  // another dialect it is an error naming pracmln.
+  const std::string text = std::string(kDecls) + "1 s(?c, +?s) ^ p(box)\n";
+  auto first = parse_mln(text, Dialect::Pracmln);
+  ASSERT_FALSE(first.diags.has_errors()) << first.rendered;
+  EXPECT_EQ(testing::formula_at(first).children[1].args[0].kind, ast::Term::Kind::Constant);
+  auto second = parse_mln(print_mln(first.file), Dialect::Pracmln);
+  ASSERT_FALSE(second.diags.has_errors()) << second.rendered;
+  EXPECT_EQ(second.file, first.file);
+  auto alchemy = parse_mln(text);
+  EXPECT_NE(alchemy.rendered.find("pracmln variable '?c' (PRAC grammar) needs --dialect pracmln"),
+            std::string::npos)
+      << alchemy.rendered;
 }
 
 TEST(Print, WholeFileRoundTrip) {

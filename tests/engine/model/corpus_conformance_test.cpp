@@ -86,10 +86,7 @@ const std::vector<CorpusCase> kCorpusCases = {
      {},
      Expect::Unsupported,
      "successor terms"},
-    {"lomrf/Examples/Weight_Learning/Activity_Recognition/theory_cnf.mln",
-     {},
-     Expect::Unsupported,
-     "internal function"},
+    {"lomrf/Examples/Weight_Learning/Activity_Recognition/theory_cnf.mln", {}, Expect::Clean, ""},
     {"lomrf/Examples/Weight_Learning/Car_Traffic/traffic.mln",
      {},
      Expect::Unsupported,
@@ -160,8 +157,8 @@ const std::vector<CorpusCase> kCorpusCases = {
      Expect::Clean,
      "",
      kPrac},
-    {"pracmln/hmm/mlns/alternative.mln", {}, Expect::Unsupported, "pracmln variable", kPrac},
-    {"pracmln/hmm/mlns/hmm.mln", {}, Expect::Unsupported, "Python expressions", kPrac},
+    {"pracmln/hmm/mlns/alternative.mln", {}, Expect::Clean, "", kPrac},
+    {"pracmln/hmm/mlns/hmm.mln", {}, Expect::Invalid, "undeclared predicate 'Seq'", kPrac},
     {"pracmln/meals/mlns/meals_any_for.mln",
      {"pracmln/meals/dbs/query1.db", "pracmln/meals/dbs/query2.db"},
      Expect::Clean,
@@ -169,14 +166,10 @@ const std::vector<CorpusCase> kCorpusCases = {
      kPrac},
     {"pracmln/object-recognition/mlns/learnt.cll.scenes-new-object-detection.mln",
      {},
-     Expect::Unsupported,
-     "pracmln variable",
+     Expect::Clean,
+     "",
      kPrac},
-    {"pracmln/object-recognition/mlns/object-detection.mln",
-     {},
-     Expect::Unsupported,
-     "pracmln variable",
-     kPrac},
+    {"pracmln/object-recognition/mlns/object-detection.mln", {}, Expect::Clean, "", kPrac},
     {"pracmln/smokers/mlns/learnt.bpll.smoking-train-pybpll.smoking-train-smoking.mln",
      {},
      Expect::Clean,
@@ -194,8 +187,8 @@ const std::vector<CorpusCase> kCorpusCases = {
      Expect::Clean,
      "",
      kPrac},
-    {"pracmln/taxonomies/mlns/senses_and_roles.mln", {}, Expect::Unsupported, "#fuzzy", kPrac},
-    {"pracmln/taxonomies/mlns/wts.learned.taxonomy.mln", {}, Expect::Unsupported, "#fuzzy", kPrac},
+    {"pracmln/taxonomies/mlns/senses_and_roles.mln", {}, Expect::Clean, "", kPrac},
+    {"pracmln/taxonomies/mlns/wts.learned.taxonomy.mln", {}, Expect::Clean, "", kPrac},
     {"pracmln/tweety/mlns/tweety-conj.mln", {}, Expect::Clean, "", kPrac},
     {"pracmln/tweety/mlns/tweety-kreator.mln", {}, Expect::Clean, "", kPrac},
     {"pracmln/tweety/mlns/tweety-noisyor.mln",
@@ -210,8 +203,8 @@ const std::vector<CorpusCase> kCorpusCases = {
      kPrac},
     {"pracmln/vegetarians/mlns/vegetarian-motivation-probconstraints2.mln",
      {},
-     Expect::Unsupported,
-     "probability constraints",
+     Expect::Clean,
+     "",
      kPrac},
     {"pracmln/vegetarians/mlns/vegetarian-motivation.mln",
      {"pracmln/vegetarians/dbs/vegetarian-2-2.db", "pracmln/vegetarians/dbs/learning.db"},
@@ -228,21 +221,9 @@ const std::vector<CorpusCase> kCorpusCases = {
      Expect::Clean,
      "",
      kPrac},
-    {"probcog/test_probConstraints_prior/autocorr-explicit.mln",
-     {},
-     Expect::Unsupported,
-     "probability constraints",
-     kPrac},
-    {"probcog/test_probConstraints_prior/autocorr.mln",
-     {},
-     Expect::Unsupported,
-     "probability constraints",
-     kPrac},
-    {"probcog/test_probConstraints_prior/simple.mln",
-     {},
-     Expect::Unsupported,
-     "probability constraints",
-     kPrac},
+    {"probcog/test_probConstraints_prior/autocorr-explicit.mln", {}, Expect::Clean, "", kPrac},
+    {"probcog/test_probConstraints_prior/autocorr.mln", {}, Expect::Clean, "", kPrac},
+    {"probcog/test_probConstraints_prior/simple.mln", {}, Expect::Clean, "", kPrac},
     {"probcog/test_simpleLearning/simple.mln",
      {"probcog/test_simpleLearning/train.db", "probcog/test_simpleLearning/train-soft.db"},
      Expect::Clean,
@@ -268,11 +249,7 @@ const std::vector<CorpusCase> kCorpusCases = {
      kPrac},
     {"probcog/test_smokers/wts.pybpll.smoking-train-smoking.mln", {}, Expect::Clean, "", kPrac},
     {"probcog/test_smokers/wts.smoking.mln", {}, Expect::Clean, "", kPrac},
-    {"probcog/test_student_course/student_course2.a.mln",
-     {},
-     Expect::Unsupported,
-     "domSize()",
-     kPrac},
+    {"probcog/test_student_course/student_course2.a.mln", {}, Expect::Clean, "", kPrac},
     {"probcog/test_student_course/student_course2_simLearned.mln",
      {},
      Expect::Unsupported,
@@ -281,15 +258,11 @@ const std::vector<CorpusCase> kCorpusCases = {
     {"probcog/tweety/tweety-conj.mln", {"probcog/tweety/query2.db"}, Expect::Clean, "", kPrac},
     {"probcog/tweety/tweety-kreator.mln", {}, Expect::Clean, "", kPrac},
     {"probcog/tweety/tweety-noisyor.mln", {}, Expect::Clean, "", kPrac},
-    {"probcog/vegetarians/vegetarian-motivation-probconstraints.mln",
-     {},
-     Expect::Unsupported,
-     "probability constraints",
-     kPrac},
+    {"probcog/vegetarians/vegetarian-motivation-probconstraints.mln", {}, Expect::Clean, "", kPrac},
     {"probcog/vegetarians/vegetarian-motivation-probconstraints2.mln",
      {},
-     Expect::Unsupported,
-     "probability constraints",
+     Expect::Clean,
+     "",
      kPrac},
     {"probcog/vegetarians/vegetarian-motivation.mln",
      {"probcog/vegetarians/2-people-2-dishes.db"},
@@ -318,13 +291,20 @@ TEST_P(Corpus, ChecksAsListed) {
     dbs.push_back(std::move(*db));
   }
   std::optional<BuiltModel> built;
-  if (!diags.has_errors()) built = build_model(*mln, dbs, diags);
+  BuildOptions bopts;
+  bopts.dialect = c.dialect;  // what the file's constructs mean (pracmln `?x`, ...)
+  if (!diags.has_errors()) built = build_model(*mln, dbs, diags, bopts);
   const std::string text = diags.render(sources);
   if (c.expect == Expect::Clean) {
     EXPECT_FALSE(diags.has_errors()) << text;
     ASSERT_TRUE(built) << text;
     EXPECT_GE(built->databases.size(), c.evidence.size());
     // The normalized model reads back to the same text (fully parenthesized, so in any dialect).
+    // Not for a model with a built-in successor function (`t++`, `succ`): its literal
+    // `succ[time](v, t)` has no surface syntax (docs/dialects.md).
+    for (const PredicateInfo& p : built->model.predicates) {
+      if (p.name.find('[') != std::string::npos) return;
+    }
     const std::string printed = print_model(built->model);
     grammar::Diagnostics again(grammar::WarningOptions{true, {}, false});
     auto reread = grammar::parse_mln_text("printed.mln", printed, sources, again);
