@@ -129,5 +129,34 @@ TEST(ProbabilityConstraint, NamesItsFormula) {
       << complex.rendered;
 }
 
+TEST(Fuzzy, ConjunctionsExpandOverTheDegrees) {
+  const std::string mln =
+      "#fuzzy\nis_a(sense, concept)\nhas(word, sense)\nrole(word)\n"
+      "2 role(w) ^ has(w, s) ^ is_a(s, Coffee)\n";
+  auto r = build(mln, grammar::Dialect::Pracmln,
+                 "0.2 is_a(S1, Coffee)\n0.7 is_a(S2, Coffee)\n0 is_a(S3, Coffee)\n"
+                 "is_a(S4, Tea)\nhas(W, S1)\n",
+                 true);
+  ASSERT_TRUE(r.built) << r.rendered;
+  const Model& m = r.built->model;
+  // One copy per binding of s with a degree above 0, weight 2 * degree; is_a removed.
+  ASSERT_EQ(m.formulas.size(), 2u);
+  EXPECT_DOUBLE_EQ(m.formulas[0].weight, 2 * 0.2);
+  EXPECT_DOUBLE_EQ(m.formulas[1].weight, 2 * 0.7);
+  EXPECT_EQ(m.formulas[0].formula.children.size(), 2u);  // role(w) ^ has(w, S1)
+  EXPECT_EQ(m.constants.name(make_id<ConstId>(m.formulas[0].formula.children[1].terms[1].id)),
+            "S1");
+  // The degrees are no evidence atoms of the network.
+  for (const EvidenceAtom& a : r.built->databases[0].atoms) {
+    EXPECT_NE(m.predicate(a.pred).name, "is_a");
+  }
+  auto negated = build("#fuzzy\nis_a(sense, concept)\nrole(sense)\n1 role(s) ^ !is_a(s, Coffee)\n",
+                       grammar::Dialect::Pracmln, "0.2 is_a(S1, Coffee)\n", true);
+  EXPECT_NE(negated.rendered.find("other than a positive literal of a conjunction is not "
+                                  "supported yet"),
+            std::string::npos)
+      << negated.rendered;
+}
+
 }  // namespace
 }  // namespace ksmc::engine
