@@ -63,6 +63,12 @@ int run_learn(const LearnArgs& args) {
   auto loaded = load_model(request, sources, diags);
   if (!loaded) return fail();
   const engine::Model& model = loaded->built.model;
+  if (!model.probability_constraints.empty()) {
+    // ProbCog fits them after learning; the learned file would silently lose them.
+    std::cerr << "ksmc learn: error: probability constraints ('P(F) = p', ProbCog) in learning "
+                 "are not supported yet (ksmc infer fits them)\n";
+    return kBadInput;
+  }
 
   engine::LearnOptions options;
   options.method = *engine::parse_learn_method(args.method);

@@ -10,8 +10,7 @@ ctest --test-dir "${KSMC_BUILD_DIR:-$root/build}" -j "${KSMC_JOBS:-$(nproc)}" --
 # libFuzzer on the .mln and .db parsers (clang, ASan+UBSan), 10 s each; KSMC_FUZZ_SECONDS=0 skips.
 fuzz_seconds=${KSMC_FUZZ_SECONDS:-10}
 if [ "$fuzz_seconds" -gt 0 ]; then
-  # mln_parser_fuzz is left out until the printer round-trips the new dialect constructs and
-  # functions (its print/re-parse property fails on corpus seeds since the #19 work);
   # lsp_server_fuzz and fmt_fuzz are new and run on request: scripts/fuzz.sh SECONDS TARGET...
-  "$root/scripts/fuzz.sh" "$fuzz_seconds" db_parser_fuzz model_check_fuzz scene_json_fuzz
+  "$root/scripts/fuzz.sh" "$fuzz_seconds" mln_parser_fuzz db_parser_fuzz model_check_fuzz \
+    scene_json_fuzz
 fi
