@@ -65,7 +65,7 @@ class BuildContext {
                                          const std::string& what);
   /// The built-in function n -> n + delta over the integer constants of `t` (LoMRF `t++` /
   /// `t--`, Alchemy `succ`), created at its first use: the closed-world function predicate
-  /// `succ[t](value, arg)` (`pred[t]` for delta -1), whose true atoms add_successor_atoms
+  /// `succ__t(value, arg)` (`pred__t` for delta -1), whose true atoms add_successor_atoms
   /// derives from the final domain.
   PredId successor_predicate(TypeId t, int delta, SourceLoc use);
   struct Successor {
@@ -127,7 +127,7 @@ void expand_formula(BuildContext& ctx, PendingFormula&& pending, std::vector<Wei
 
 /// The true atoms of the built-in successor functions (BuildContext::successors) over the
 /// final domains, appended to every database (one database is made when there is none):
-/// `succ[t](m, n)` for every pair of constants of t named by integers with m = n + delta.
+/// `succ__t(m, n)` for every pair of constants of t named by integers with m = n + delta.
 void add_successor_atoms(BuildContext& ctx, std::vector<Database>& databases);
 
 /// One evidence database; nullopt when it had errors.

@@ -203,8 +203,10 @@ PredId BuildContext::successor_predicate(TypeId t, int delta, SourceLoc use) {
     if (s.type == t && s.delta == delta) return s.pred;
   }
   PredicateInfo info;
-  // Not a name a file can write, so it cannot clash with a declared predicate.
-  info.name = fmt::format("{}[{}]", delta > 0 ? "succ" : "pred", model.type(t).name);
+  // A name `ksmc check --print` writes and reads back (as a closed-world predicate, like
+  // the other functions); one more '_' while it clashes with a declared name.
+  info.name = fmt::format("{}__{}", delta > 0 ? "succ" : "pred", model.type(t).name);
+  while (model.find_predicate(info.name)) info.name += '_';
   info.function = true;
   info.closed_world_decl = true;
   info.decl = use;

@@ -300,11 +300,6 @@ TEST_P(Corpus, ChecksAsListed) {
     ASSERT_TRUE(built) << text;
     EXPECT_GE(built->databases.size(), c.evidence.size());
     // The normalized model reads back to the same text (fully parenthesized, so in any dialect).
-    // Not for a model with a built-in successor function (`t++`, `succ`): its literal
-    // `succ[time](v, t)` has no surface syntax (docs/dialects.md).
-    for (const PredicateInfo& p : built->model.predicates) {
-      if (p.name.find('[') != std::string::npos) return;
-    }
     const std::string printed = print_model(built->model);
     grammar::Diagnostics again(grammar::WarningOptions{true, {}, false});
     auto reread = grammar::parse_mln_text("printed.mln", printed, sources, again);

@@ -56,12 +56,12 @@ TEST(Successor, LomrfPlusPlusIsAFunctionOverTheIntegerDomain) {
   ASSERT_TRUE(r.built) << r.rendered;
   // The last point has no successor, the first no predecessor.
   using P = std::set<std::pair<std::string, std::string>>;
-  EXPECT_EQ(pairs(*r.built, "succ[time]"), (P{{"1", "0"}, {"2", "1"}, {"3", "2"}}));
-  EXPECT_EQ(pairs(*r.built, "pred[time]"), (P{{"0", "1"}, {"1", "2"}, {"2", "3"}}));
-  // H(t) => H(t++) is `succ[time](v, t) => (H(t) => H(v))`.
+  EXPECT_EQ(pairs(*r.built, "succ__time"), (P{{"1", "0"}, {"2", "1"}, {"3", "2"}}));
+  EXPECT_EQ(pairs(*r.built, "pred__time"), (P{{"0", "1"}, {"1", "2"}, {"2", "3"}}));
+  // H(t) => H(t++) is `succ__time(v, t) => (H(t) => H(v))`.
   const WeightedFormula& f = r.built->model.formulas[0];
   ASSERT_EQ(f.formula.op, Formula::Op::Implies);
-  EXPECT_EQ(r.built->model.predicate(f.formula.children[0].pred).name, "succ[time]");
+  EXPECT_EQ(r.built->model.predicate(f.formula.children[0].pred).name, "succ__time");
   EXPECT_TRUE(f.hard);
 }
 
@@ -70,7 +70,7 @@ TEST(Successor, AlchemySuccUsesTheEvidenceDomainAndSkipsNonIntegers) {
                  "N(1)\nN(2)\nN(4)\nN(Big)\n", true);
   ASSERT_TRUE(r.built) << r.rendered;
   using P = std::set<std::pair<std::string, std::string>>;
-  EXPECT_EQ(pairs(*r.built, "succ[num]"), (P{{"2", "1"}}));
+  EXPECT_EQ(pairs(*r.built, "succ__num"), (P{{"2", "1"}}));
 }
 
 TEST(Successor, SuccTakesOneArgument) {
