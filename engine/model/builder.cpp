@@ -52,7 +52,9 @@ std::optional<BuiltModel> build_model(const ast::MlnFile& mln,
     auto f = detail::build_formula(ctx, s.formula, source_index++);
     if (f) pending.push_back(std::move(*f));
   }
-  for (auto& [decl, index] : constraints) {
+  for (auto& constraint : constraints) {
+    const ast::FormulaDecl* decl = constraint.first;
+    std::uint32_t& index = constraint.second;
     // ProbCog: the formula of the model written the same way (here: the same syntax tree).
     auto same =
         std::find_if(formula_decls.begin(), formula_decls.end(),
