@@ -164,12 +164,17 @@ TEST(MlnParser, QuantifiersAndEquality) {
 }
 
 TEST(MlnParser, AlchemyPlusStarAndPracmlnMarkers) {
-  auto r = parse_mln("p(t,t)\nq(t)\np(x, +y) => *q(x)\n0 p(?c, +?s)\n");
+  auto r = parse_mln("p(t,t)\nq(t)\np(x, +y) => *q(x)\n");
   ASSERT_FALSE(r.diags.has_errors()) << r.rendered;
   const auto& f = formula_at(r);
   EXPECT_TRUE(f.children[0].args[1].plus);
   EXPECT_TRUE(f.children[1].star);
-  const auto& g = formula_at(r, 1);
+  // `?x` is pracmln's (PRAC grammar); in the Alchemy dialect it is an error naming pracmln.
+  auto prac = parse_mln("p(t,t)\n0 p(?c, +?s)\n", Dialect::Pracmln);
+  ASSERT_FALSE(prac.diags.has_errors()) << prac.rendered;
+  EXPECT_NE(parse_mln("p(t,t)\n0 p(?c, +?s)\n").rendered.find("needs --dialect pracmln"),
+            std::string::npos);
+  const auto& g = formula_at(prac);
   EXPECT_TRUE(g.args[0].exist_unique);
   EXPECT_EQ(g.args[0].name, "c");
   EXPECT_TRUE(g.args[1].plus);

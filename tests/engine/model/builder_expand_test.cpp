@@ -76,7 +76,7 @@ TEST(BuilderWeights, Errors) {
                          "4:3: error: division by zero in weight expression",
                          "5:1: error: log of a negative number (-2) in weight expression",
                          "6:1: error: unknown function 'sqrt' in weight expression (known: log, "
-                         "logx, exp)",
+                         "logx, exp, domSize)",
                          "7:1: error: 'exp' takes 1 argument but is given 2"}));
 }
 
