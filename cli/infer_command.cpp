@@ -197,7 +197,7 @@ int run_infer(const InferArgs& args) {
   }
   if (!setup->model.probability_constraints.empty()) {
     // ProbCog/pracmln `P(F) = p`: fit the constrained weights on the prior first.
-    if (setup_request.weight_split_clauses) {
+    if (args.in.weight_split == "clauses") {
       print_error(kCommand,
                   "probability constraints with --weight-split clauses are not "
                   "supported yet");
