@@ -5,7 +5,11 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/setup.sh"
-KSMC_TARGETS="ksmc ksmc-scene" "$root/scripts/build.sh" -DKSMC_BUILD_TESTS=OFF -DKSMC_BUILD_BENCH=OFF
+# -O2 without debug information: the debug information is about 30 % of the compile time of the
+# Eigen/FCL-heavy scene files (pnp.cpp: 23.8 s -> 16.6 s CPU; -O3 would take 19.0 s), and the main
+# job does not need it (scripts/test.sh builds with it on a fresh checkout).
+KSMC_TARGETS="ksmc ksmc-scene" "$root/scripts/build.sh" -DKSMC_BUILD_TESTS=OFF -DKSMC_BUILD_BENCH=OFF \
+  -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG"
 cd "$root"
 mkdir -p out
 build/cli/ksmc check rules/tabletop.mln
