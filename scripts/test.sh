@@ -10,7 +10,7 @@ ctest --test-dir "${KSMC_BUILD_DIR:-$root/build}" -j "${KSMC_JOBS:-$(nproc)}" --
 # libFuzzer on the .mln and .db parsers (clang, ASan+UBSan), 10 s each; KSMC_FUZZ_SECONDS=0 skips.
 fuzz_seconds=${KSMC_FUZZ_SECONDS:-10}
 if [ "$fuzz_seconds" -gt 0 ]; then
-  # lsp_server_fuzz and fmt_fuzz are new and run on request: scripts/fuzz.sh SECONDS TARGET...
+  # fmt_fuzz runs on request: scripts/fuzz.sh SECONDS fmt_fuzz
   "$root/scripts/fuzz.sh" "$fuzz_seconds" mln_parser_fuzz db_parser_fuzz model_check_fuzz \
-    scene_json_fuzz
+    scene_json_fuzz lsp_server_fuzz
 fi
