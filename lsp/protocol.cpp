@@ -84,10 +84,10 @@ std::map<std::string, json> diagnostics_by_uri(const Document& doc) {
     json related = json::array();
     std::string message = d.message;
     if (doc.kind == DocumentKind::Db && loc.file != a.main_file) {
-      // A .db shows what its model says about this evidence: errors (the evidence cannot be
-      // checked past them) and the warnings that need evidence, at the top of the .db with the
-      // model's place as related information. The model's other warnings belong to the model.
-      if (d.severity != grammar::Severity::Error && !engine::depends_on_evidence(d.warning_name))
+      // A .db shows the warnings its model gets from this evidence, at the top of the .db with
+      // the model's place as related information. The model's errors are one `model-errors`
+      // warning on the .db; its other warnings belong to the model's own document.
+      if (d.severity == grammar::Severity::Error || !engine::depends_on_evidence(d.warning_name))
         continue;
       const auto [mb, me] = ranges.token(loc);
       related.push_back(
