@@ -11,6 +11,7 @@
 
 #include "scene/analysis/ddmcmc_moves.hpp"
 #include "scene/analysis/pnp.hpp"
+#include "scene/analysis/pose_delta.hpp"
 #include "scene/analysis/pose_uncertainty.hpp"
 #include "scene/model/box.hpp"
 
@@ -38,22 +39,11 @@ Pose perturb(const Pose& pose, double sr, double st, std::mt19937_64& rng) {
   return out;
 }
 
-/// The pose moved by a 6-vector x = (rotation vector, translation), as in perturb().
-Pose apply_delta(const Pose& pose, const Eigen::Matrix<double, 6, 1>& x) {
-  Pose out = pose;
-  const Eigen::Vector3d omega = x.head<3>();
-  const double angle = omega.norm();
-  if (angle > 0)
-    out.linear() = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() * pose.linear();
-  out.translation() += x.tail<3>();
-  return out;
-}
-
 Pose laplace_sample(const Pose& mode, const Eigen::Matrix<double, 6, 6>& L, std::mt19937_64& rng) {
   std::normal_distribution<double> n01(0.0, 1.0);
   Eigen::Matrix<double, 6, 1> z;
   for (int k = 0; k < 6; ++k) z(k) = n01(rng);
-  return apply_delta(mode, L * z);
+  return apply_pose_delta(mode, L * z);
 }
 
 /// The direction (table frame, unit, pointing up) in which the keypoints constrain an object's

@@ -7,28 +7,16 @@
 #include <cmath>
 
 #include "scene/analysis/pnp.hpp"
+#include "scene/analysis/pose_delta.hpp"
 
 namespace ksmc::scene {
-namespace {
 
-using Vec6 = Eigen::Matrix<double, 6, 1>;
-
-Pose apply_delta(const Pose& pose, const Vec6& x) {
-  Pose out = pose;
-  const Eigen::Vector3d omega = x.head<3>();
-  const double angle = omega.norm();
-  if (angle > 0)
-    out.linear() = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() * pose.linear();
-  out.translation() += x.tail<3>();
-  return out;
-}
-
-}  // namespace
+using Vec6 = PoseDelta;
 
 std::optional<Eigen::Matrix<double, 6, 6>> laplace_factor(const Likelihood& lik, std::size_t i,
                                                           const Pose& mode) {
   const Vec6 h = (Vec6() << 1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5).finished();
-  auto f = [&](const Vec6& x) { return lik.object_log_likelihood(i, apply_delta(mode, x)); };
+  auto f = [&](const Vec6& x) { return lik.object_log_likelihood(i, apply_pose_delta(mode, x)); };
   Eigen::Matrix<double, 6, 6> H;
   for (int a = 0; a < 6; ++a)
     for (int b = a; b < 6; ++b) {
