@@ -36,8 +36,7 @@ void add_warning_flags(CLI::App& cmd, WarningFlags& flags) {
                  "Switch off one warning by name (e.g. mixed-and-or, unused-predicate); "
                  "repeatable");
   cmd.add_option("--W", flags.enabled,
-                 "Switch on a warning that is off by default (single-variable, "
-                 "implication-not-definition); repeatable");
+                 "Switch on a warning that is off by default (single-variable); repeatable");
   cmd.add_flag("--Werror", flags.as_errors, "Treat warnings as errors");
 }
 

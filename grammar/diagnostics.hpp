@@ -32,11 +32,11 @@ struct Diagnostic {
 };
 
 /// Warnings that are off unless asked for (`--W NAME`, the language server's `enabledWarnings`):
-/// `single-variable` fires on ordinary formulas (`Advises(p,s) => Professor(p)`);
-/// `implication-not-definition` fires on the classic smokers rule `Smokes(x) => Cancer(x)` when
-/// Cancer is the query, which a check without the query cannot know.
-inline constexpr std::array<std::string_view, 2> kOffByDefaultWarnings = {
-    "single-variable", "implication-not-definition"};
+/// `single-variable` fires on ordinary formulas (`Advises(p,s) => Professor(p)`).
+/// (`implication-not-definition` is on: the trap it names, a derived predicate written with `=>`
+/// that stays open-world, is silent otherwise; `--Wno implication-not-definition` for models whose
+/// `=>` conclusions are meant, such as a queried `Cancer` in the smokers example.)
+inline constexpr std::array<std::string_view, 1> kOffByDefaultWarnings = {"single-variable"};
 
 /// Which warnings are enabled. All are on by default (callers switch kOffByDefaultWarnings off).
 struct WarningOptions {
