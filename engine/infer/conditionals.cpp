@@ -10,9 +10,7 @@ double flip_probability(WorldState& state, std::uint32_t x) {
   double ds = 0;
   std::int64_t dh = 0;
   state.flip_delta(x, ds, dh);
-  if (dh > 0) return 0.0;
-  if (dh < 0) return 1.0;
-  return 1.0 / (1.0 + std::exp(-ds));
+  return flip_probability_of(ds, dh);
 }
 
 double group_flip_probability(WorldState& state, std::span<const std::uint32_t> group) {

@@ -12,6 +12,14 @@
 
 namespace ksmc::engine::infer_detail {
 
+/// The probability of a flip that changes the satisfied soft weight by `dscore` and the violated
+/// hard features by `dhard`: 0 when it violates more, 1 when fewer, else the logistic of dscore.
+inline double flip_probability_of(double dscore, std::int64_t dhard) {
+  if (dhard > 0) return 0.0;
+  if (dhard < 0) return 1.0;
+  return 1.0 / (1.0 + std::exp(-dscore));
+}
+
 /// Probability that atom x (outside any block) has the value opposite to its current one. A flip
 /// that would violate more hard features than now has probability 0.
 double flip_probability(WorldState& state, std::uint32_t x);

@@ -102,7 +102,7 @@ class McSatChain final : public Chain {
         double ds = 0;
         std::int64_t dh = 0;
         sat_.single_clause_delta(v.id, clause_weight_, ds, dh);
-        const double p_flip = dh > 0 ? 0.0 : dh < 0 ? 1.0 : 1.0 / (1.0 + std::exp(-ds));
+        const double p_flip = flip_probability_of(ds, dh);
         cur_[v.id] = sat_.value(v.id) ? 1.0 - p_flip : p_flip;
       }
       return;
