@@ -2,18 +2,18 @@
 # `ksmc scene ...` runs ksmc-scene (cli/scene_dispatch.cpp), which links the scene libraries
 # (OpenCV, FCL, Graphviz). One file per subcommand; shared plumbing in common/load/run_app.
 
-# The version and commit (`git describe --always --dirty` at configure time).
+# The version and commit (`git describe --always --dirty`), refreshed at every build
+# (cmake/KsmcVersion.cmake writes the header only when it changes).
 find_package(Git QUIET)
-set(KSMC_GIT_COMMIT "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
-                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE _describe
-                  RESULT_VARIABLE _git_result OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(_git_result EQUAL 0 AND _describe)
-    set(KSMC_GIT_COMMIT "${_describe}")
-  endif()
-endif()
-configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cli/version.hpp @ONLY)
+set(KSMC_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/cli/version.hpp)
+add_custom_target(ksmc_version
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/version.hpp.in
+          -DOUT=${KSMC_VERSION_HEADER} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -DGIT=${GIT_EXECUTABLE}
+          -P ${PROJECT_SOURCE_DIR}/cmake/KsmcVersion.cmake
+  BYPRODUCTS ${KSMC_VERSION_HEADER}
+  COMMENT "Version header (git describe)"
+  VERBATIM)
 
 # The MLN commands (and the plumbing the scene commands share).
 add_library(ksmc_cli STATIC
@@ -33,6 +33,7 @@ add_library(ksmc_cli STATIC
   lsp_command.cpp
 )
 ksmc_target_defaults(ksmc_cli)
+add_dependencies(ksmc_cli ksmc_version)
 set_source_files_properties(run_app.cpp PROPERTIES
                             INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # Eigen and nlohmann/json are header-only (no run-time library): the same compile flags as the
@@ -52,9 +53,13 @@ add_library(ksmc_cli_scene STATIC
   scene_synth_command.cpp
   scene_eval_command.cpp
   scene_import_bop_command.cpp
+  scene_draw.cpp
 )
 ksmc_target_defaults(ksmc_cli_scene)
-target_link_libraries(ksmc_cli_scene PUBLIC ksmc_cli ksmc::scene nlohmann_json::nlohmann_json)
+# Not ksmc::scene: the pictures come from the module (cli/scene_draw.cpp).
+target_link_libraries(ksmc_cli_scene PUBLIC ksmc_cli ksmc::scene_model ksmc::scene_evidence
+                      ksmc::scene_analysis ksmc::scene_datasets ksmc::scene_report
+                      nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_precompile_headers(ksmc_cli_scene PRIVATE <CLI/CLI.hpp>)
 
 # Where ksmc looks for ksmc-scene in an installation, relative to its own folder.
@@ -72,6 +77,8 @@ ksmc_target_defaults(ksmc-scene)
 target_link_libraries(ksmc-scene PRIVATE ksmc_cli_scene)
 # Building ksmc builds ksmc-scene too, so `build/cli/ksmc scene ...` works after any build.
 add_dependencies(ksmc ksmc-scene)
+# ksmc-scene loads its pictures from ksmc-scene-draw.so (scene/render), built beside it.
+add_dependencies(ksmc-scene ksmc-scene-draw)
 
 install(TARGETS ksmc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ksmc-scene RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/ksmc)

@@ -11,12 +11,12 @@
 
 #include "cli/commands.hpp"
 #include "cli/evidence_flags.hpp"
+#include "cli/scene_draw.hpp"
 #include "engine/infer/inference.hpp"
 #include "scene/analysis/analyze.hpp"
 #include "scene/evidence/rules.hpp"
 #include "scene/model/io.hpp"
 #include "scene/render/graph_render.hpp"
-#include "scene/render/overlay.hpp"
 #include "scene/render/report.hpp"
 
 namespace ksmc::cli {
@@ -77,6 +77,14 @@ std::string check_flags(AnalyzeFlags& f) {
   }
   if (!f.overlay_path.empty() && extension(f.overlay_path) != "png")
     return "--overlay " + f.overlay_path + ": the file must end in .png";
+  // Load the picture module before the analysis, so that a missing one fails before any output.
+  if (!f.overlay_path.empty() || (!f.graph_path.empty() && extension(f.graph_path) != "dot")) {
+    try {
+      (void)load_draw_module();
+    } catch (const scene::RenderError& e) {
+      return e.what();
+    }
+  }
   if (auto e = f.options.validate(); !e.empty()) return "invalid option: " + e;
   return {};
 }
@@ -161,11 +169,11 @@ int write_outputs(const AnalyzeFlags& f, const scene::Scene& sc, const scene::Sc
         auto err = write_file_atomically(f.graph_path, dot);
         if (!err.empty()) throw scene::RenderError(err);
       } else {
-        scene::render_dot(dot, f.graph_path, ext);
+        load_draw_module().render_dot(dot, f.graph_path, ext);
       }
     }
     if (!f.overlay_path.empty())
-      scene::write_overlay(sc, a.chain.best.poses, a.graph, f.overlay_path);
+      load_draw_module().write_overlay(sc, a.chain.best.poses, a.graph, f.overlay_path);
   } catch (const scene::RenderError& e) {
     print_error(kCommand, e.what());
     return kBadInput;

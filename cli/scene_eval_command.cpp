@@ -13,11 +13,13 @@
 
 #include "cli/commands.hpp"
 #include "cli/evidence_flags.hpp"
+#include "cli/scene_draw.hpp"
 #include "scene/analysis/prior.hpp"
 #include "scene/datasets/eval.hpp"
 #include "scene/datasets/eval_report.hpp"
 #include "scene/datasets/synth.hpp"
 #include "scene/model/io.hpp"
+#include "scene/render/graph_render.hpp"
 #include "scene/render/plot.hpp"
 
 namespace ksmc::cli {
@@ -233,7 +235,7 @@ int run_sweep(const EvalFlags& f, const Sweep& sweep, const std::vector<LoadedSc
   series("correct scenes", [](const S& s) {
     return s.scenes == 0 ? NAN : static_cast<double>(s.correct_scenes) / s.scenes;
   });
-  const auto png = scene::plot_png(plot);
+  const auto png = load_draw_module().plot_png(plot);  // loaded by run_eval already
   if (auto err = write_file_atomically(f.plot_path, std::string(png.begin(), png.end()));
       !err.empty())
     return fail(err);
@@ -271,6 +273,14 @@ int run_eval(EvalFlags& f) {
   if (auto e = f.options.validate(); !e.empty()) return fail("invalid option: " + e);
   if (auto e = check_output_path(f.output_path, "-o"); !e.empty()) return fail(e);
   if (auto e = check_output_path(f.plot_path, "--plot"); !e.empty()) return fail(e);
+  if (!f.plot_path.empty()) {
+    // The picture module is loaded before the sweep, so that a missing one fails before it.
+    try {
+      (void)load_draw_module();
+    } catch (const scene::RenderError& e) {
+      return fail(e.what());
+    }
+  }
   auto& a = f.options.analyze;
   a.ddmcmc.cancel = a.marginals.mcsat.sampler.cancel = a.marginals.gibbs.sampler.cancel =
       interrupt_flag();

@@ -1,6 +1,7 @@
 # `cmake --install` and the Debian package (docs/install.md). Layout under the prefix:
 #   bin/ksmc                                 the MLN commands
 #   libexec/ksmc/ksmc-scene                  the scene commands (run by `ksmc scene ...`)
+#   libexec/ksmc/ksmc-scene-draw.so          the pictures, loaded by ksmc-scene when it draws
 #   share/ksmc/rules/, share/ksmc/examples/  the table-top rules, example scenes and models
 #   share/man/man1/ksmc*.1                   man pages from the --help texts (help2man)
 #   share/bash-completion/completions/ksmc   bash completion

@@ -18,4 +18,4 @@ add_library(ksmc::scene_analysis ALIAS ksmc_scene_analysis)
 ksmc_target_defaults(ksmc_scene_analysis)
 target_link_libraries(ksmc_scene_analysis
   PUBLIC ksmc::scene_evidence
-  PRIVATE opencv_core opencv_calib3d fmt::fmt)
+  PRIVATE fmt::fmt)

@@ -2,72 +2,149 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core.hpp>
-#include <opencv2/core/eigen.hpp>
 #include <random>
 
 #include "scene/analysis/pose_delta.hpp"
+#include "scene/model/camera.hpp"
 
 namespace ksmc::scene {
 namespace {
 
-/// solvePnP (or solvePnPRansac) of object i in camera c; the pose in the table frame.
-std::optional<Pose> camera_pnp(const Scene& scene, std::size_t i, std::size_t c,
-                               const Pose& guess_table, bool ransac) {
-  const SceneObject& o = scene.objects[i];
-  const Camera& cam = scene.camera_at(c);
-  const auto& pixels = o.keypoints.view(c);
-  std::vector<cv::Point3d> object_points;
-  std::vector<cv::Point2d> image_points;
-  for (std::size_t k = 0; k < std::min(o.keypoints.model.size(), pixels.size()); ++k) {
-    if (!std::isfinite(pixels[k].x())) continue;
-    const auto& m = o.keypoints.model[k];
-    object_points.emplace_back(m.x(), m.y(), m.z());
-    image_points.emplace_back(pixels[k].x(), pixels[k].y());
-  }
-  if (object_points.size() < 4) return std::nullopt;  // solvePnP asserts on fewer
-  cv::Mat K;
-  cv::eigen2cv(cam.K, K);
-  cv::Mat dist(1, static_cast<int>(cam.dist.size()), CV_64F);
-  for (std::size_t k = 0; k < cam.dist.size(); ++k)
-    dist.at<double>(0, static_cast<int>(k)) = cam.dist[k];
-  const Pose T_camera_table = cam.T_sensor_camera.inverse() * scene.table.T_sensor_table;
-  const Pose guess = T_camera_table * guess_table;
-  cv::Mat R_guess;
-  cv::eigen2cv(Eigen::Matrix3d(guess.linear()), R_guess);
-  cv::Mat rvec, tvec(3, 1, CV_64F);
-  cv::Rodrigues(R_guess, rvec);
-  for (int k = 0; k < 3; ++k) tvec.at<double>(k) = guess.translation()(k);
-  bool ok = false;
-  try {
-    const cv::InputArray d = dist.empty() ? cv::noArray() : cv::InputArray(dist);
-    if (ransac) {
-      // Outliers of SIFT matching are tens of pixels off; inliers within 4 sigma.
-      const double threshold = std::max(3.0, 4 * std::max(cam.sigma_x_px, cam.sigma_y_px));
-      ok = cv::solvePnPRansac(object_points, image_points, K, d, rvec, tvec,
-                              /*useExtrinsicGuess=*/true, 200, static_cast<float>(threshold), 0.99,
-                              cv::noArray(), cv::SOLVEPNP_ITERATIVE);
-    } else {
-      ok = cv::solvePnP(object_points, image_points, K, d, rvec, tvec,
-                        /*useExtrinsicGuess=*/true, cv::SOLVEPNP_ITERATIVE);
+/// Levenberg-Marquardt on `residuals(pose)` (whitened, so the cost is their squared norm) from
+/// `start`, at most 30 steps; `lambda` is the damping, carried between calls. Returns the last
+/// pose that lowered the cost (`start` when none did or the residuals are not finite).
+template <typename Residuals>
+Pose levenberg_marquardt(const Residuals& residuals, const Pose& start, double& lambda) {
+  Pose x = start;
+  Eigen::VectorXd r = residuals(x);
+  if (r.size() < 6 || !r.allFinite()) return x;
+  double cost = r.squaredNorm();
+  for (int it = 0; it < 30; ++it) {
+    Eigen::MatrixXd J(r.size(), 6);
+    for (int a = 0; a < 6; ++a) {
+      PoseDelta d = PoseDelta::Zero();
+      const double h = a < 3 ? 1e-6 : 1e-7;
+      d(a) = h;
+      J.col(a) = (residuals(apply_pose_delta(x, d)) - r) / h;
     }
-  } catch (const cv::Exception&) {
-    return std::nullopt;
+    if (!J.allFinite()) return x;
+    const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
+    const PoseDelta g = J.transpose() * r;
+    bool improved = false;
+    for (int tries = 0; tries < 8 && !improved; ++tries) {
+      Eigen::Matrix<double, 6, 6> A = JtJ;
+      A.diagonal() *= 1 + lambda;
+      const PoseDelta step = -A.ldlt().solve(g);
+      if (!step.allFinite()) return x;
+      const Pose next = apply_pose_delta(x, step);
+      const Eigen::VectorXd rn = residuals(next);
+      const double cn = rn.allFinite() ? rn.squaredNorm() : HUGE_VAL;
+      if (cn < cost) {
+        improved = true;
+        const bool converged = cost - cn < 1e-12 * (1 + cost);
+        x = next;
+        r = rn;
+        cost = cn;
+        lambda = std::max(1e-9, lambda / 10);
+        if (converged) it = 30;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!improved) break;
   }
-  if (!ok) return std::nullopt;
-  cv::Mat R;
-  cv::Rodrigues(rvec, R);
-  Eigen::Matrix3d Re;
-  Eigen::Vector3d te;
-  cv::cv2eigen(R, Re);
-  cv::cv2eigen(tvec, te);
-  if (!Re.allFinite() || !te.allFinite()) return std::nullopt;
-  Pose camera = Pose::Identity();
-  camera.linear() = Re;
-  camera.translation() = te;
-  return T_camera_table.inverse() * camera;
+  return x;
+}
+
+/// The keypoints of object i that camera c sees.
+struct CameraPoints {
+  Eigen::Matrix3Xd model;
+  Eigen::Matrix2Xd image;
+};
+
+CameraPoints camera_points(const Scene& scene, std::size_t i, std::size_t c) {
+  const SceneObject& o = scene.objects[i];
+  const auto& pixels = o.keypoints.view(c);
+  std::vector<std::size_t> seen;
+  for (std::size_t k = 0; k < std::min(o.keypoints.model.size(), pixels.size()); ++k)
+    if (std::isfinite(pixels[k].x())) seen.push_back(k);
+  CameraPoints pts{Eigen::Matrix3Xd(3, static_cast<Eigen::Index>(seen.size())),
+                   Eigen::Matrix2Xd(2, static_cast<Eigen::Index>(seen.size()))};
+  for (std::size_t j = 0; j < seen.size(); ++j) {
+    pts.model.col(static_cast<Eigen::Index>(j)) = o.keypoints.model[seen[j]];
+    pts.image.col(static_cast<Eigen::Index>(j)) = pixels[seen[j]];
+  }
+  return pts;
+}
+
+/// The reprojection fit of object i in camera c alone (the pose in the table frame), by
+/// Levenberg-Marquardt from the guess; under the robust likelihood inside a RANSAC loop (the
+/// paper's estimator) over 5-point samples, each fitted from the guess, with inliers within
+/// max(3, 4 sigma) px and a fixed-seed generator, so the fit is reproducible.
+std::optional<Pose> camera_fit(const Scene& scene, std::size_t i, std::size_t c,
+                               const Pose& guess_table, bool ransac) {
+  const CameraPoints pts = camera_points(scene, i, c);
+  const Eigen::Index n = pts.model.cols();
+  if (n < 4) return std::nullopt;
+  const Camera& cam = scene.camera_at(c);
+  const Pose T_camera_table = cam.T_sensor_camera.inverse() * scene.table.T_sensor_table;
+  const Eigen::Array2d inv_sigma(1 / cam.sigma_x_px, 1 / cam.sigma_y_px);
+  // Whitened residuals of the points in `cols` (every point when empty).
+  auto residuals_of = [&](const std::vector<Eigen::Index>& cols) {
+    return [&, cols](const Pose& pose_table) {
+      const Eigen::Index m = cols.empty() ? n : static_cast<Eigen::Index>(cols.size());
+      Eigen::Matrix3Xd model(3, m);
+      Eigen::Matrix2Xd image(2, m);
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const Eigen::Index k = cols.empty() ? j : cols[static_cast<std::size_t>(j)];
+        model.col(j) = pts.model.col(k);
+        image.col(j) = pts.image.col(k);
+      }
+      const Eigen::Matrix2Xd px = project_points(cam, T_camera_table * pose_table, model);
+      Eigen::Matrix2Xd r = ((px - image).array().colwise() * inv_sigma).matrix();
+      return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(r.data(), 2 * m));
+    };
+  };
+  double lambda = 1e-3;
+  if (!ransac) {
+    const Pose p = levenberg_marquardt(residuals_of({}), guess_table, lambda);
+    return p.matrix().allFinite() ? std::optional<Pose>(p) : std::nullopt;
+  }
+  const double threshold = std::max(3.0, 4 * std::max(cam.sigma_x_px, cam.sigma_y_px));
+  auto inliers_of = [&](const Pose& pose_table) {
+    const Eigen::Matrix2Xd px = project_points(cam, T_camera_table * pose_table, pts.model);
+    std::vector<Eigen::Index> in;
+    for (Eigen::Index k = 0; k < n; ++k)
+      if ((px.col(k) - pts.image.col(k)).norm() < threshold) in.push_back(k);
+    return in;
+  };
+  constexpr std::size_t kSample = 5;
+  std::mt19937_64 rng(0x9e3779b9 + 131 * i + c);
+  std::vector<Eigen::Index> best;
+  const auto sample_size = std::min<std::size_t>(kSample, static_cast<std::size_t>(n));
+  // Trials until a 5-point sample of inliers has been drawn with 99 % probability at the best
+  // inlier fraction so far, at most 200 (OpenCV's solvePnPRansac default).
+  for (int trial = 0, needed = 200; trial < needed; ++trial) {
+    std::vector<Eigen::Index> sample;
+    while (sample.size() < sample_size) {
+      const auto k = static_cast<Eigen::Index>(rng() % static_cast<std::uint64_t>(n));
+      if (std::find(sample.begin(), sample.end(), k) == sample.end()) sample.push_back(k);
+    }
+    double lam = 1e-3;
+    std::vector<Eigen::Index> in =
+        inliers_of(levenberg_marquardt(residuals_of(sample), guess_table, lam));
+    if (in.size() <= best.size()) continue;
+    best = std::move(in);
+    const double w = static_cast<double>(best.size()) / static_cast<double>(n);
+    const double miss = 1 - std::pow(w, static_cast<double>(sample_size));
+    if (miss <= 1e-12) break;
+    needed = std::min(needed, static_cast<int>(std::ceil(std::log(0.01) / std::log(miss))));
+  }
+  if (best.size() < 4) return std::nullopt;
+  const Pose p = levenberg_marquardt(residuals_of(best), guess_table, lambda);
+  return p.matrix().allFinite() ? std::optional<Pose>(p) : std::nullopt;
 }
 
 /// Kabsch/Umeyama fit of the model points to their RGB-D points (back-projected with the depth
@@ -137,43 +214,10 @@ Pose refine_pose(const Likelihood& lik, std::size_t i, const Pose& start) {
     // Robust: iteratively reweighted least squares, the weights fixed within a round.
     const Eigen::VectorXd w = lik.inlier_weights(i, x);
     const Eigen::VectorXd* wp = robust ? &w : nullptr;
-    Eigen::VectorXd r = lik.whitened_residuals(i, x, wp);
+    const Eigen::VectorXd r = lik.whitened_residuals(i, x, wp);
     if (r.size() < 6 || !r.allFinite()) return x;
-    double cost = r.squaredNorm();
-    for (int it = 0; it < 30; ++it) {
-      Eigen::MatrixXd J(r.size(), 6);
-      for (int a = 0; a < 6; ++a) {
-        PoseDelta d = PoseDelta::Zero();
-        const double h = a < 3 ? 1e-6 : 1e-7;
-        d(a) = h;
-        J.col(a) = (lik.whitened_residuals(i, apply_pose_delta(x, d), wp) - r) / h;
-      }
-      if (!J.allFinite()) return x;
-      const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
-      const PoseDelta g = J.transpose() * r;
-      bool improved = false;
-      for (int tries = 0; tries < 8 && !improved; ++tries) {
-        Eigen::Matrix<double, 6, 6> A = JtJ;
-        A.diagonal() *= 1 + lambda;
-        const PoseDelta step = -A.ldlt().solve(g);
-        if (!step.allFinite()) return x;
-        const Pose next = apply_pose_delta(x, step);
-        const Eigen::VectorXd rn = lik.whitened_residuals(i, next, wp);
-        const double cn = rn.allFinite() ? rn.squaredNorm() : HUGE_VAL;
-        if (cn < cost) {
-          improved = true;
-          const bool converged = cost - cn < 1e-12 * (1 + cost);
-          x = next;
-          r = rn;
-          cost = cn;
-          lambda = std::max(1e-9, lambda / 10);
-          if (converged) it = 30;
-        } else {
-          lambda *= 10;
-        }
-      }
-      if (!improved) break;
-    }
+    x = levenberg_marquardt([&](const Pose& p) { return lik.whitened_residuals(i, p, wp); }, x,
+                            lambda);
   }
   return x;
 }
@@ -185,7 +229,7 @@ std::optional<Pose> pnp_pose(const Scene& scene, const Likelihood& likelihood, s
   std::vector<Pose> starts;
   for (std::size_t c = 0; c < scene.num_cameras(); ++c)
     if (c == 0 || c - 1 < scene.objects[i].keypoints.other_views.size())
-      if (auto p = camera_pnp(scene, i, c, guess_table, robust)) starts.push_back(*p);
+      if (auto p = camera_fit(scene, i, c, guess_table, robust)) starts.push_back(*p);
   if (auto p = depth_fit(scene, i, robust)) starts.push_back(*p);
   if (starts.empty() && scene.num_cameras() <= 1 && !scene.depth) return std::nullopt;
   starts.push_back(guess_table);

@@ -1,7 +1,7 @@
 #pragma once
 /// Data-driven pose candidates: the fit of an object's observations over every camera of the rig
-/// and every measured depth. Starting points: OpenCV solvePnP in each camera that sees at least
-/// four keypoints (solvePnPRansac under the robust likelihood, the paper's RANSAC), a
+/// and every measured depth. Starting points: the reprojection fit in each camera that sees at
+/// least four keypoints (inside RANSAC under the robust likelihood, the paper's estimator), a
 /// Kabsch/Umeyama fit (Eigen::umeyama) of the model points to the back-projected RGB-D points
 /// when at least three have a depth (inside a RANSAC loop under the robust likelihood), and the
 /// guess. Each start is refined by Levenberg-Marquardt on the likelihood's whitened residuals of
