@@ -59,7 +59,10 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Graphviz renders through plugins it loads at run time (dot layout, SVG/PNG output), which
 # dpkg-shlibdeps cannot see: libgvc6 has them.
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "libgvc6")
+# GLPK is loaded with dlopen by the exact MAP (engine/infer/glpk_api.cpp), so dpkg-shlibdeps does
+# not see it either: its package is named after its soname (libglpk.so.40 -> libglpk40).
+string(REGEX REPLACE "^lib(.+)\\.so\\.([0-9]+)$" "lib\\1\\2" _glpk_package "${KSMC_GLPK_SONAME}")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libgvc6, ${_glpk_package}")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_STRIP_FILES ON)
 include(CPack)

@@ -58,7 +58,7 @@ if command -v cpack >/dev/null && command -v dpkg-shlibdeps >/dev/null && comman
   deb=$(ls "$tmp"/pkg/*.deb)
   depends=$(dpkg-deb -f "$deb" Depends)
   echo "$(basename "$deb"): Depends: $depends"
-  for lib in libopencv-core libfcl libgvc libstdc++6 libc6; do
+  for lib in libopencv-core libfcl libgvc libglpk40 libstdc++6 libc6; do
     grep -q "$lib" <<<"$depends" || { echo "Depends lacks $lib"; exit 1; }
   done
   if grep -q "libopencv-imgcodecs\|libopencv-highgui" <<<"$depends"; then

@@ -17,11 +17,24 @@ add_library(ksmc_infer
   tie_groups.cpp
   variables.cpp
   world_state.cpp
+  glpk_api.cpp
 )
 ksmc_target_defaults(ksmc_infer)
 target_link_libraries(ksmc_infer PUBLIC ksmc_ground Threads::Threads)
 # Exact MAP as an integer program: GLPK (Debian libglpk-dev).
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
 find_library(GLPK_LIBRARY glpk REQUIRED)
+# Not linked: engine/infer/glpk_api.cpp loads it by its soname when an exact MAP runs, so the
+# other commands do not load GLPK and its six libraries at start (docs/startup.md).
 target_include_directories(ksmc_infer SYSTEM PRIVATE ${GLPK_INCLUDE_DIR})
-target_link_libraries(ksmc_infer PRIVATE ${GLPK_LIBRARY})
+get_filename_component(_glpk_real ${GLPK_LIBRARY} REALPATH)
+execute_process(COMMAND objdump -p ${_glpk_real} OUTPUT_VARIABLE _glpk_dyn ERROR_QUIET)
+string(REGEX MATCH "SONAME +([^ \n]+)" _glpk_soname_line "${_glpk_dyn}")
+set(KSMC_GLPK_SONAME "${CMAKE_MATCH_1}")
+if(NOT KSMC_GLPK_SONAME)
+  set(KSMC_GLPK_SONAME libglpk.so.40)
+endif()
+set(KSMC_GLPK_SONAME ${KSMC_GLPK_SONAME} CACHE INTERNAL "GLPK's soname, for the package's Depends")
+set_source_files_properties(glpk_api.cpp PROPERTIES
+                            COMPILE_DEFINITIONS KSMC_GLPK_SONAME="${KSMC_GLPK_SONAME}")
+target_link_libraries(ksmc_infer PRIVATE ${CMAKE_DL_LIBS})

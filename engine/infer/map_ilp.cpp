@@ -11,41 +11,40 @@
 //   exactly-one / at-most-one block: sum x = 1 / <= 1
 // Objective: maximize sum_f w_f z_f, the weight of the satisfied soft features; the cost is the
 // total soft weight minus it (as MaxWalkSAT's). The LP relaxation's optimum gives the bound.
-#include <glpk.h>
-
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
 
+#include "engine/infer/glpk_api.hpp"
 #include "engine/infer/inference.hpp"
 #include "engine/infer/world_state.hpp"
 
 namespace ksmc::engine {
 namespace {
 
+using infer_detail::GlpkApi;
 using infer_detail::WorldState;
-
-struct ProblemDeleter {
-  void operator()(glp_prob* p) const { glp_delete_prob(p); }
-};
 
 class Ilp {
  public:
-  Ilp() : lp_(glp_create_prob()) { glp_set_obj_dir(lp_.get(), GLP_MAX); }
+  explicit Ilp(const GlpkApi& glpk)
+      : glpk_(glpk), lp_(glpk.create_prob(), ProblemDeleter{glpk.delete_prob}) {
+    glpk_.set_obj_dir(lp_.get(), GLP_MAX);
+  }
   glp_prob* get() { return lp_.get(); }
 
   int add_col(int kind, double lo, double hi, double obj) {
-    const int j = glp_add_cols(lp_.get(), 1);
-    glp_set_col_kind(lp_.get(), j, kind);
-    glp_set_col_bnds(lp_.get(), j, lo == hi ? GLP_FX : GLP_DB, lo, hi);
-    glp_set_obj_coef(lp_.get(), j, obj);
+    const int j = glpk_.add_cols(lp_.get(), 1);
+    glpk_.set_col_kind(lp_.get(), j, kind);
+    glpk_.set_col_bnds(lp_.get(), j, lo == hi ? GLP_FX : GLP_DB, lo, hi);
+    glpk_.set_obj_coef(lp_.get(), j, obj);
     return j;
   }
   /// Adds sum coef * col (type GLP_LO / GLP_UP / GLP_FX with bound b).
   void add_row(const std::map<int, double>& terms, int type, double b) {
-    const int i = glp_add_rows(lp_.get(), 1);
-    glp_set_row_bnds(lp_.get(), i, type, type == GLP_UP ? 0.0 : b, type == GLP_LO ? 0.0 : b);
+    const int i = glpk_.add_rows(lp_.get(), 1);
+    glpk_.set_row_bnds(lp_.get(), i, type, type == GLP_UP ? 0.0 : b, type == GLP_LO ? 0.0 : b);
     std::vector<int> ind(1, 0);
     std::vector<double> val(1, 0.0);
     for (const auto& [col, coef] : terms) {
@@ -53,10 +52,15 @@ class Ilp {
       ind.push_back(col);
       val.push_back(coef);
     }
-    glp_set_mat_row(lp_.get(), i, static_cast<int>(ind.size() - 1), ind.data(), val.data());
+    glpk_.set_mat_row(lp_.get(), i, static_cast<int>(ind.size() - 1), ind.data(), val.data());
   }
 
  private:
+  struct ProblemDeleter {
+    decltype(GlpkApi::delete_prob) del;
+    void operator()(glp_prob* p) const { del(p); }
+  };
+  const GlpkApi& glpk_;
   std::unique_ptr<glp_prob, ProblemDeleter> lp_;
 };
 
@@ -77,6 +81,7 @@ double clause_terms(const GroundNetwork& net, std::size_t c, const std::vector<i
 }
 
 struct StopInfo {
+  const GlpkApi* glpk;
   const ExactMapOptions* options;
   std::chrono::steady_clock::time_point t0;
   bool cancelled = false;
@@ -86,7 +91,7 @@ void on_search(glp_tree* tree, void* info) {
   auto* s = static_cast<StopInfo*>(info);
   if (s->options->cancel != nullptr && s->options->cancel->load()) {
     s->cancelled = true;
-    glp_ios_terminate(tree);
+    s->glpk->ios_terminate(tree);
   }
 }
 
@@ -107,7 +112,8 @@ MapResult infer_map_exact(const GroundNetwork& net, const ExactMapOptions& optio
     throw InferenceError("the evidence violates a hard formula: " + net.hard_violation());
   }
   const auto t0 = std::chrono::steady_clock::now();
-  Ilp ilp;
+  const GlpkApi glpk = infer_detail::load_glpk();
+  Ilp ilp(glpk);
   std::vector<int> col(net.num_atoms());
   for (std::size_t a = 0; a < net.num_atoms(); ++a) col[a] = ilp.add_col(GLP_BV, 0, 1, 0);
   for (std::size_t f = 0; f < net.num_features(); ++f) {
@@ -168,25 +174,25 @@ MapResult infer_map_exact(const GroundNetwork& net, const ExactMapOptions& optio
     return static_cast<int>(std::max(1.0, std::min(left * 1000, 2e9)));
   };
   glp_smcp sp;
-  glp_init_smcp(&sp);
+  glpk.init_smcp(&sp);
   sp.msg_lev = GLP_MSG_OFF;
   sp.tm_lim = ms_left();
-  const int lp_status = glp_simplex(ilp.get(), &sp);
-  if (lp_status == 0 && glp_get_status(ilp.get()) == GLP_NOFEAS) {
+  const int lp_status = glpk.simplex(ilp.get(), &sp);
+  if (lp_status == 0 && glpk.get_status(ilp.get()) == GLP_NOFEAS) {
     throw InferenceError("no state satisfies the hard formulas (the LP relaxation is infeasible)");
   }
-  if (lp_status == 0 && glp_get_status(ilp.get()) == GLP_OPT) {
-    result.lp_bound = std::max(0.0, total_soft - glp_get_obj_val(ilp.get()));
+  if (lp_status == 0 && glpk.get_status(ilp.get()) == GLP_OPT) {
+    result.lp_bound = std::max(0.0, total_soft - glpk.get_obj_val(ilp.get()));
   }
-  StopInfo stop{&options, t0};
+  StopInfo stop{&glpk, &options, t0};
   glp_iocp ip;
-  glp_init_iocp(&ip);
+  glpk.init_iocp(&ip);
   ip.msg_lev = GLP_MSG_OFF;
   ip.tm_lim = ms_left();
   ip.cb_func = on_search;
   ip.cb_info = &stop;
-  const int ret = lp_status == 0 ? glp_intopt(ilp.get(), &ip) : lp_status;
-  const int mip = glp_mip_status(ilp.get());
+  const int ret = lp_status == 0 ? glpk.intopt(ilp.get(), &ip) : lp_status;
+  const int mip = glpk.mip_status(ilp.get());
   if (mip == GLP_NOFEAS) {
     throw InferenceError(
         "no state satisfies the hard formulas (the integer program is infeasible)");
@@ -196,7 +202,7 @@ MapResult infer_map_exact(const GroundNetwork& net, const ExactMapOptions& optio
   result.state.assign(net.num_atoms(), 0);
   if (mip == GLP_OPT || mip == GLP_FEAS) {
     for (std::size_t a = 0; a < net.num_atoms(); ++a) {
-      result.state[a] = glp_mip_col_val(ilp.get(), col[a]) > 0.5 ? 1 : 0;
+      result.state[a] = glpk.mip_col_val(ilp.get(), col[a]) > 0.5 ? 1 : 0;
     }
   }
   const StateCost cost = evaluate_state(net, result.state);
@@ -204,7 +210,7 @@ MapResult infer_map_exact(const GroundNetwork& net, const ExactMapOptions& optio
   result.hard_violations = cost.hard_violations;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   result.message = "exact MAP (integer program, GLPK): " + std::to_string(net.num_atoms()) +
-                   " atoms, " + std::to_string(glp_get_num_rows(ilp.get())) + " constraints";
+                   " atoms, " + std::to_string(glpk.get_num_rows(ilp.get())) + " constraints";
   if (!std::isnan(result.lp_bound)) {
     char buf[120];
     std::snprintf(buf, sizeof buf, "; LP bound %.6g, gap %.6g", result.lp_bound,
