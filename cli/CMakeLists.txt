@@ -71,10 +71,13 @@ ksmc_target_defaults(ksmc)
 set_source_files_properties(scene_dispatch.cpp PROPERTIES
                             COMPILE_DEFINITIONS KSMC_LIBEXEC_FROM_BIN="${KSMC_LIBEXEC_FROM_BIN}")
 target_link_libraries(ksmc PRIVATE ksmc_cli)
+# main.cpp and scene_dispatch.cpp include CLI11 too: the command library's precompiled header.
+target_precompile_headers(ksmc REUSE_FROM ksmc_cli)
 
 add_executable(ksmc-scene scene_main.cpp)
 ksmc_target_defaults(ksmc-scene)
 target_link_libraries(ksmc-scene PRIVATE ksmc_cli_scene)
+target_precompile_headers(ksmc-scene REUSE_FROM ksmc_cli_scene)
 # Building ksmc builds ksmc-scene too, so `build/cli/ksmc scene ...` works after any build.
 add_dependencies(ksmc ksmc-scene)
 # ksmc-scene loads its pictures from ksmc-scene-draw.so (scene/render), built beside it.

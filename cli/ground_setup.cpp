@@ -51,10 +51,22 @@ std::optional<GroundSetup> prepare_grounding(Loaded&& loaded, const GroundSetupR
       return std::nullopt;
     }
   }
+  // The parsed evidence is built into loaded.built already: free it before the atoms are
+  // gathered, so that the two are not held at once (issue 18: peak memory per ground clause).
+  std::vector<grammar::ast::DbFile>().swap(loaded.evidence);
   GroundSetup out;
+  std::size_t n_atoms = 0;
+  for (const engine::Database& d : loaded.built.databases) n_atoms += d.atoms.size();
+  if (loaded.built.databases.size() == 1) {
+    out.world.atoms = std::move(loaded.built.databases.front().atoms);
+  } else {
+    out.world.atoms.reserve(n_atoms);
+    for (engine::Database& d : loaded.built.databases)
+      for (auto& a : d.atoms) out.world.atoms.push_back(std::move(a));
+  }
   for (engine::Database& d : loaded.built.databases) {
-    for (auto& a : d.atoms) out.world.atoms.push_back(std::move(a));
     for (auto p : d.declared_closed) out.world.declared_closed.push_back(p);
+    std::vector<engine::EvidenceAtom>().swap(d.atoms);
   }
   out.model = request.weight_split_clauses ? engine::split_weights_over_clauses(loaded.built.model)
                                            : std::move(loaded.built.model);

@@ -6,7 +6,7 @@ namespace {
 
 // The character classes of the grammar's `ident` (grammar/x3/grammar_def.hpp: id_start,
 // id_char, id_tail) and its skipper (grammar/x3/config.hpp).
-bool is_space(char c) {
+bool is_skipper_space(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
 }
 bool is_high(char c) { return static_cast<unsigned char>(c) >= 0x80; }
@@ -16,7 +16,7 @@ bool is_id_start(char c) {
 bool is_id_char(char c) { return is_id_start(c) || (c >= '0' && c <= '9'); }
 
 const char* skip_space(const char* p, const char* last) {
-  while (p != last && is_space(*p)) ++p;
+  while (p != last && is_skipper_space(*p)) ++p;
   return p;
 }
 

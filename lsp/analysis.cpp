@@ -11,6 +11,7 @@
 #include "engine/model/model_text.hpp"
 #include "engine/model/normal_form.hpp"
 #include "grammar/scan.hpp"
+#include "lsp/text.hpp"
 
 namespace ksmc::lsp {
 
@@ -18,11 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace ast = grammar::ast;
-
-bool is_ident_char(char c) {
-  auto u = static_cast<unsigned char>(c);
-  return std::isalnum(u) != 0 || c == '_' || u >= 0x80;
-}
 
 /// Converts locations to byte offsets, one line table per file (built on first use).
 class Offsets {

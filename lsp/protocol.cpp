@@ -5,6 +5,7 @@
 
 #include "engine/model/evidence_warnings.hpp"
 #include "lsp/server.hpp"
+#include "lsp/text.hpp"
 
 namespace ksmc::lsp {
 
@@ -12,10 +13,6 @@ using json = nlohmann::json;
 
 namespace {
 
-bool is_ident_char(char c) {
-  auto u = static_cast<unsigned char>(c);
-  return std::isalnum(u) != 0 || c == '_' || u >= 0x80;
-}
 bool is_op_char(char c) {
   return std::string_view("^=<>!/*+-@.").find(c) != std::string_view::npos;
 }

@@ -35,6 +35,13 @@ class LineIndex {
   std::vector<std::size_t> starts_;
 };
 
+/// A character of an MLN name: an ASCII letter or digit, '_', or a byte of a UTF-8 sequence.
+[[nodiscard]] inline bool is_ident_char(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  return (u >= 'a' && u <= 'z') || (u >= 'A' && u <= 'Z') || (u >= '0' && u <= '9') || c == '_' ||
+         u >= 0x80;
+}
+
 /// Replaces the text between two positions (an LSP TextDocumentContentChangeEvent with range).
 void apply_edit(std::string& text, Position from, Position to, std::string_view replacement);
 

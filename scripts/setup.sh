@@ -9,9 +9,9 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libboost-dev           # Spirit X3 (grammars)
   libeigen3-dev          # geometry, linear algebra
-  # camera model, PnP, drawing: only the three modules used (libopencv-dev would bring in VTK,
+  # drawing the overlay and plots: only the two modules used (libopencv-dev would bring in VTK,
   # GDAL, Qt, ...; cmake/KsmcOpenCV.cmake finds these without its OpenCVConfig.cmake)
-  libopencv-core-dev libopencv-imgproc-dev libopencv-calib3d-dev
+  libopencv-core-dev libopencv-imgproc-dev
   libstb-dev             # PNG/JPEG reading, PNG writing (instead of OpenCV's imgcodecs)
   libfcl-dev             # box-box collision and distance
   libcli11-dev           # command line
@@ -20,7 +20,6 @@ packages=(
   liblbfgspp-dev         # L-BFGS for weight learning
   graphviz libgraphviz-dev   # scene-graph pictures
   ccache                 # compiler cache (build.sh uses it when present)
-  neovim                 # a real LSP client for the ksmc lsp test (tests/lsp/nvim_test.lua)
   libglpk-dev            # exact MAP (integer programming)
 )
 if [ "${1:-}" = "--test" ]; then
@@ -32,6 +31,8 @@ if [ "${1:-}" = "--test" ]; then
     help2man               # man pages from --help
     dpkg-dev file          # the .deb package (cpack, dpkg-shlibdeps) and its test
     strace                 # tests/self_contained_test.sh
+    neovim                 # a real LSP client for the ksmc lsp test (tests/lsp/nvim_test.lua)
+    libopencv-calib3d-dev  # tests/scene/model/camera_test.cpp checks against cv::projectPoints
   )
 fi
 

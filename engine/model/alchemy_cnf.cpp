@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "engine/model/formula_make.hpp"
 #include "engine/model/normal_form.hpp"
 
 namespace ksmc::engine {
@@ -13,22 +14,15 @@ namespace ksmc::engine {
 namespace {
 
 using Op = Formula::Op;
+using detail::make_formula;
 
 /// Bound on the literal nodes an EXIST expansion may create for one formula.
 constexpr std::size_t kMaxExpansion = 1'000'000;
 
-Formula make(Op op, std::vector<Formula> children, SourceLoc loc) {
-  Formula f;
-  f.op = op;
-  f.children = std::move(children);
-  f.loc = loc;
-  return f;
-}
-
 Formula negated(Formula f) {
   if (f.op == Op::Not) return std::move(f.children.front());
   SourceLoc loc = f.loc;
-  return make(Op::Not, {std::move(f)}, loc);
+  return make_formula(Op::Not, {std::move(f)}, loc);
 }
 
 /// Negation normal form without quantifiers, the way Alchemy's ListObj::toCNF builds it:
@@ -56,36 +50,37 @@ class Expander {
       }
       case Op::True:
       case Op::False:
-        return make((f.op == Op::True) != negate ? Op::True : Op::False, {}, f.loc);
+        return make_formula((f.op == Op::True) != negate ? Op::True : Op::False, {}, f.loc);
       case Op::Not:
         return run(f.children.at(0), !negate);
       case Op::And:
       case Op::Or: {
         std::vector<Formula> parts;
         for (const Formula& c : f.children) parts.push_back(run(c, negate));
-        return make((f.op == Op::And) != negate ? Op::And : Op::Or, std::move(parts), f.loc);
+        return make_formula((f.op == Op::And) != negate ? Op::And : Op::Or, std::move(parts),
+                            f.loc);
       }
       case Op::Implies: {
         // a => b is !a v b; its negation a ^ !b.
         const Formula& a = f.children.at(0);
         const Formula& b = f.children.at(1);
-        if (!negate) return make(Op::Or, {run(a, true), run(b, false)}, f.loc);
-        return make(Op::And, {run(a, false), run(b, true)}, f.loc);
+        if (!negate) return make_formula(Op::Or, {run(a, true), run(b, false)}, f.loc);
+        return make_formula(Op::And, {run(a, false), run(b, true)}, f.loc);
       }
       case Op::Iff: {
         // a <=> b is (a v !b) ^ (!a v b); its negation, by De Morgan, (!a ^ b) v (a ^ !b).
         const Formula& a = f.children.at(0);
         const Formula& b = f.children.at(1);
         if (!negate) {
-          return make(Op::And,
-                      {make(Op::Or, {run(a, false), run(b, true)}, f.loc),
-                       make(Op::Or, {run(a, true), run(b, false)}, f.loc)},
-                      f.loc);
+          return make_formula(Op::And,
+                              {make_formula(Op::Or, {run(a, false), run(b, true)}, f.loc),
+                               make_formula(Op::Or, {run(a, true), run(b, false)}, f.loc)},
+                              f.loc);
         }
-        return make(Op::Or,
-                    {make(Op::And, {run(a, true), run(b, false)}, f.loc),
-                     make(Op::And, {run(a, false), run(b, true)}, f.loc)},
-                    f.loc);
+        return make_formula(Op::Or,
+                            {make_formula(Op::And, {run(a, true), run(b, false)}, f.loc),
+                             make_formula(Op::And, {run(a, false), run(b, true)}, f.loc)},
+                            f.loc);
       }
       case Op::Exists:
       case Op::Forall:
@@ -131,9 +126,9 @@ class Expander {
       if (i == 0) break;
     }
     for (std::size_t i = 0; i < f.bound.size(); ++i) subst_[f.bound[i]] = saved[i];
-    if (copies.empty()) return make(Op::False, {}, f.loc);
+    if (copies.empty()) return make_formula(Op::False, {}, f.loc);
     if (copies.size() == 1) return std::move(copies.front());
-    return make(Op::Or, std::move(copies), f.loc);
+    return make_formula(Op::Or, std::move(copies), f.loc);
   }
 
   const Model& model_;
@@ -143,9 +138,9 @@ class Expander {
 };
 
 Formula clause_formula(std::vector<Formula> lits, SourceLoc loc) {
-  if (lits.empty()) return make(Op::False, {}, loc);
+  if (lits.empty()) return make_formula(Op::False, {}, loc);
   if (lits.size() == 1) return std::move(lits.front());
-  return make(Op::Or, std::move(lits), loc);
+  return make_formula(Op::Or, std::move(lits), loc);
 }
 
 bool is_tautology(const std::vector<Formula>& lits) {

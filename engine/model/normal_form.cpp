@@ -1,4 +1,5 @@
 #include "engine/model/normal_form.hpp"
+#include "engine/model/formula_make.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -11,20 +12,15 @@ namespace ksmc::engine {
 namespace {
 
 using Op = Formula::Op;
+using detail::make_formula;
 
 /// Upper bound on the clauses one formula may produce; distributing v over ^ is exponential and a
 /// formula past this is rejected rather than exhausting memory.
 constexpr std::size_t kMaxClauses = 1'000'000;
 
-Formula make(Op op, std::vector<Formula> children, SourceLoc loc) {
-  Formula f;
-  f.op = op;
-  f.children = std::move(children);
-  f.loc = loc;
-  return f;
+Formula constant(bool value, SourceLoc loc) {
+  return make_formula(value ? Op::True : Op::False, {}, loc);
 }
-
-Formula constant(bool value, SourceLoc loc) { return make(value ? Op::True : Op::False, {}, loc); }
 
 /// n-ary And/Or with flattening and simplification by the constants True/False.
 Formula junction(Op op, std::vector<Formula> parts, SourceLoc loc) {
@@ -42,7 +38,7 @@ Formula junction(Op op, std::vector<Formula> parts, SourceLoc loc) {
   }
   if (out.empty()) return constant(neutral == Op::True, loc);
   if (out.size() == 1) return std::move(out.front());
-  return make(op, std::move(out), loc);
+  return make_formula(op, std::move(out), loc);
 }
 
 Formula nnf(const Formula& f, bool negate);
@@ -61,7 +57,7 @@ Formula nnf(const Formula& f, bool negate) {
     case Op::Atom:
     case Op::Equal:
       if (!negate) return f;
-      return make(Op::Not, {f}, f.loc);
+      return make_formula(Op::Not, {f}, f.loc);
     case Op::True:
     case Op::False:
       return constant((f.op == Op::True) != negate, f.loc);
@@ -101,7 +97,7 @@ Formula nnf(const Formula& f, bool negate) {
       // Duality: !EXIST x (g) = FORALL x (!g).
       Formula body = nnf(f.children.at(0), negate);
       if (body.op == Op::True || body.op == Op::False) return body;
-      Formula q = make((f.op == Op::Exists) != negate ? Op::Exists : Op::Forall, {}, f.loc);
+      Formula q = make_formula((f.op == Op::Exists) != negate ? Op::Exists : Op::Forall, {}, f.loc);
       q.bound = f.bound;
       q.children.push_back(std::move(body));
       return q;
@@ -307,7 +303,7 @@ std::vector<Formula> to_cnf(const Formula& f) {
     } else if (lits.size() == 1) {
       out.push_back(std::move(lits.front()));
     } else {
-      out.push_back(make(Op::Or, std::move(lits), f.loc));
+      out.push_back(make_formula(Op::Or, std::move(lits), f.loc));
     }
   }
   return out;

@@ -10,20 +10,20 @@
 #include <stdexcept>
 
 #include "scene/analysis/ddmcmc_moves.hpp"
+#include "scene/analysis/numeric.hpp"
 #include "scene/analysis/pnp.hpp"
 #include "scene/analysis/pose_delta.hpp"
 #include "scene/analysis/pose_uncertainty.hpp"
 #include "scene/model/box.hpp"
 
 namespace ksmc::scene {
+
+using detail::kInf;
+using detail::seconds_since;
+
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// Gaussian noise on a pose: rotation by exp(omega), omega ~ N(0, sr^2 I) (axis-angle, table
 /// frame, about the box centre), translation + N(0, st^2 I).

@@ -5,21 +5,14 @@
 #include <limits>
 #include <numbers>
 
+#include "scene/analysis/numeric.hpp"
 #include "scene/analysis/pnp.hpp"
 #include "scene/analysis/pose_delta.hpp"
 
 namespace ksmc::scene {
-namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double log_add(double a, double b) {
-  const double m = std::max(a, b);
-  if (m == -kInf) return -kInf;
-  return m + std::log1p(std::exp(-std::abs(a - b)));
-}
-
-}  // namespace
+using detail::kInf;
+using detail::log_add;
 
 HypothesisJumps::HypothesisJumps(const Scene& scene, const Likelihood& likelihood,
                                  double noise_scale) {

@@ -6,21 +6,13 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "scene/analysis/numeric.hpp"
 #include "scene/model/camera.hpp"
 
 namespace ksmc::scene {
-namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-/// log(exp(a) + exp(b)).
-double log_add(double a, double b) {
-  const double m = std::max(a, b);
-  if (m == -kInf) return -kInf;
-  return m + std::log1p(std::exp(-std::abs(a - b)));
-}
-
-}  // namespace
+using detail::kInf;
+using detail::log_add;
 
 std::optional<LikelihoodModel> parse_likelihood_model(const std::string& name) {
   if (name == "gaussian") return LikelihoodModel::Gaussian;

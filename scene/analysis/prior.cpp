@@ -5,15 +5,11 @@
 #include <cmath>
 
 #include "engine/ground/grounder.hpp"
+#include "scene/analysis/numeric.hpp"
 
 namespace ksmc::scene {
-namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
+using detail::seconds_since;
 
 std::optional<PriorMode> parse_prior_mode(const std::string& name) {
   if (name == "sum") return PriorMode::Sum;

@@ -12,8 +12,6 @@
 namespace ksmc::scene::detail {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 /// A box resting on `below` (centre within half of its top face, any yaw).
 LayoutBody stacked_on(const LayoutBody& below, int below_index, SynthRng& rng) {
   LayoutBody b;

@@ -3,11 +3,14 @@
 /// frame before it is checked against its labels.
 
 #include <Eigen/Geometry>
+#include <numbers>
 #include <vector>
 
 #include "scene/datasets/synth.hpp"
 
 namespace ksmc::scene::detail {
+
+inline constexpr double kPi = std::numbers::pi;
 
 struct LayoutBody {
   Eigen::Vector3d half = Eigen::Vector3d::Zero();

@@ -11,8 +11,6 @@
 namespace ksmc::scene::detail {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 /// The pose of a board tilted by `phi` in the vertical plane of the horizontal unit vector `d`:
 /// its x axis rises along d, its z axis (the board's normal) points up and against d.
 Pose tilted_board(const Eigen::Vector3d& d, double phi, const Eigen::Vector3d& centre) {
