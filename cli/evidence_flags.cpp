@@ -71,11 +71,24 @@ void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
                  "Prior: variable elimination while its tables stay within this many entries, "
                  "else approximated (AIS; annealed search for --prior max)")
       ->capture_default_str();
+  // The command line's default is measured (docs/scene-eval.md, "The estimate as an
+  // observation"); the library's default stays unobserved.
+  o.likelihood.pose_prior_scope = scene::PosePriorScope::All;
+  cmd.add_option_function<std::string>(
+         "--pose-prior",
+         [&o](const std::string& name) {
+           o.likelihood.pose_prior_scope = *scene::parse_pose_prior_scope(name);
+         },
+         "Objects whose pose is also scored against its estimate (and hypotheses) by a Gaussian "
+         "pose prior: all (the estimate is a measurement of its own) or unobserved (only objects "
+         "without keypoints; use it when the estimator derived the pose from the same keypoints)")
+      ->check(CLI::IsMember({"all", "unobserved"}))
+      ->default_str(scene::pose_prior_scope_name(o.likelihood.pose_prior_scope));
   cmd.add_option("--pose-prior-rot", o.likelihood.pose_prior_rot_rad,
-                 "Pose prior sigma for objects without keypoints, radians")
+                 "Pose prior sigma (rotation error of the estimate), radians")
       ->capture_default_str();
   cmd.add_option("--pose-prior-trans", o.likelihood.pose_prior_trans_m,
-                 "Pose prior sigma for objects without keypoints, metres")
+                 "Pose prior sigma (translation error of the estimate, per axis), metres")
       ->capture_default_str();
   // The command line's default is measured (docs/scene-eval.md, "Evidence under pose
   // uncertainty"); the library's EvidenceOptions default stays the paper's fixed tolerances.

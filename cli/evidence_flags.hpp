@@ -20,7 +20,9 @@ void add_evidence_flags(CLI::App& cmd, scene::EvidenceOptions& options);
 
 /// The numeric analysis options shared by `scene analyze` and `scene eval`: --noise-scale,
 /// --min-sweeps, --stall-sweeps, --prior-exact-atoms, --prior-elimination-entries,
-/// --pose-prior-rot, --pose-prior-trans (defaults those of AnalyzeOptions).
+/// --pose-prior (default all, the library's unobserved), --pose-prior-rot, --pose-prior-trans,
+/// --evidence-uncertainty, --intersect-uncertainty, --candidate-weights (other defaults those of
+/// AnalyzeOptions).
 void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& options);
 
 /// One line describing the options, e.g. for --explain output.

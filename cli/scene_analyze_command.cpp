@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <numbers>
 
 #include "cli/commands.hpp"
 #include "cli/evidence_flags.hpp"
@@ -102,6 +103,11 @@ std::string chain_summary(const scene::Scene& sc, const scene::SceneAnalysis& a,
   if (o.likelihood.model == scene::LikelihoodModel::Robust)
     out += fmt::format("  likelihood robust (Gaussian-uniform mixture, outlier fraction {:g})\n",
                        o.likelihood.outlier_fraction);
+  if (o.likelihood.pose_prior_scope == scene::PosePriorScope::All)
+    out += fmt::format(
+        "  pose prior on every object: the estimate as an observation ({:.1f} deg, {:.1f} mm)\n",
+        o.likelihood.pose_prior_rot_rad * 180 / std::numbers::pi,
+        o.likelihood.pose_prior_trans_m * 1000);
   std::vector<std::string> unobserved;
   for (const auto& obj : sc.objects)
     if (obj.keypoints.num_observations() == 0) unobserved.push_back(obj.id);

@@ -6,6 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+
 #include "scene/model/camera.hpp"
 
 namespace ksmc::scene {
@@ -20,7 +22,34 @@ double log_add(double a, double b) {
   return m + std::log1p(std::exp(-std::abs(a - b)));
 }
 
+/// The rotation vector (axis times angle, angle in [0, pi]) of a rotation matrix; smooth at the
+/// identity (the finite-difference Jacobians of refine_pose go through it).
+Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
+  Eigen::Quaterniond q(R);
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  const double s = q.vec().norm();
+  if (s < 1e-12) return 2 * q.vec();
+  return 2 * std::atan2(s, q.w()) / s * q.vec();
+}
+
+/// The pose prior's exponent: -(angle^2 / (2 sr^2) + |dt|^2 / (2 st^2)).
+double pose_exponent(const Pose& anchor, const Pose& pose, double sr, double st) {
+  const double angle = rotation_vector(anchor.linear().transpose() * pose.linear()).norm();
+  const double dt2 = (pose.translation() - anchor.translation()).squaredNorm();
+  return -angle * angle / (2 * sr * sr) - dt2 / (2 * st * st);
+}
+
 }  // namespace
+
+std::optional<PosePriorScope> parse_pose_prior_scope(const std::string& name) {
+  if (name == "unobserved") return PosePriorScope::Unobserved;
+  if (name == "all") return PosePriorScope::All;
+  return std::nullopt;
+}
+
+const char* pose_prior_scope_name(PosePriorScope s) {
+  return s == PosePriorScope::All ? "all" : "unobserved";
+}
 
 std::optional<LikelihoodModel> parse_likelihood_model(const std::string& name) {
   if (name == "gaussian") return LikelihoodModel::Gaussian;
@@ -131,14 +160,21 @@ Likelihood::Likelihood(const Scene& scene, const LikelihoodOptions& options)
 double Likelihood::pose_prior(const ObjectTerm& o, const Pose& pose_table) const {
   const double sr = options_.pose_prior_rot_rad, st = options_.pose_prior_trans_m;
   double out = -kInf;
-  for (const Anchor& a : o.anchors) {
-    const Eigen::AngleAxisd err(a.pose.linear().transpose() * pose_table.linear());
-    const double angle2 = err.angle() * err.angle();
-    const double dt2 = (pose_table.translation() - a.pose.translation()).squaredNorm();
-    out =
-        log_add(out, a.log_weight + log_norm_pose_ - angle2 / (2 * sr * sr) - dt2 / (2 * st * st));
-  }
+  for (const Anchor& a : o.anchors)
+    out = log_add(out, a.log_weight + log_norm_pose_ + pose_exponent(a.pose, pose_table, sr, st));
   return out;
+}
+
+const Likelihood::Anchor& Likelihood::nearest_anchor(const ObjectTerm& o,
+                                                     const Pose& pose_table) const {
+  const double sr = options_.pose_prior_rot_rad, st = options_.pose_prior_trans_m;
+  const Anchor* best = &o.anchors.front();
+  double best_v = -kInf;
+  for (const Anchor& a : o.anchors) {
+    const double v = a.log_weight + pose_exponent(a.pose, pose_table, sr, st);
+    if (v > best_v) best = &a, best_v = v;
+  }
+  return *best;
 }
 
 double Likelihood::view_term(const View& v, const Pose& pose_table) const {
@@ -179,6 +215,7 @@ double Likelihood::object_log_likelihood(std::size_t i, const Pose& pose_table) 
   if (o.observations == 0) return pose_prior(o, pose_table);
   double total = depth_term(o.depth, pose_table);
   for (const View& v : o.views) total += view_term(v, pose_table);
+  if (scores_pose(o)) total += pose_prior(o, pose_table);
   return total;
 }
 
@@ -209,7 +246,7 @@ double Likelihood::rms_reprojection_px(std::size_t i, const Pose& pose_table) co
 Eigen::VectorXd Likelihood::whitened_residuals(std::size_t i, const Pose& pose_table,
                                                const Eigen::VectorXd* weights) const {
   const ObjectTerm& o = objects_[i];
-  Eigen::Index size = o.depth.model.cols();
+  Eigen::Index size = o.depth.model.cols() + (scores_pose(o) ? 6 : 0);
   for (const View& v : o.views) size += 2 * v.model.cols();
   Eigen::VectorXd r(size);
   Eigen::Index at = 0;
@@ -228,6 +265,14 @@ Eigen::VectorXd Likelihood::whitened_residuals(std::size_t i, const Pose& pose_t
       const double z = T.linear().row(2).dot(o.depth.model.col(k)) + T.translation().z();
       r(at++) = (z - o.depth.depth(k)) * o.depth.inv_sigma(k);
     }
+  }
+  if (scores_pose(o)) {
+    const Anchor& a = nearest_anchor(o, pose_table);
+    r.segment<3>(at) = rotation_vector(a.pose.linear().transpose() * pose_table.linear()) /
+                       options_.pose_prior_rot_rad;
+    r.segment<3>(at + 3) =
+        (pose_table.translation() - a.pose.translation()) / options_.pose_prior_trans_m;
+    at += 6;
   }
   r.conservativeResize(at);
   if (weights != nullptr) r.array() *= weights->array().sqrt();
@@ -251,7 +296,8 @@ Eigen::VectorXd Likelihood::inlier_weights(std::size_t i, const Pose& pose_table
   }
   const double norm =
       o.depth.model.cols() > 0 ? o.depth.log_norm / static_cast<double>(o.depth.model.cols()) : 0;
-  for (; at < r.size(); ++at) {
+  const Eigen::Index depth_end = at + o.depth.model.cols();  // the pose term's weights stay 1
+  for (; at < depth_end; ++at) {
     const double in = log_inlier_ + norm - 0.5 * r(at) * r(at);
     const double p = std::exp(in - log_add(in, log_outlier_depth_));
     w(at) = std::isfinite(p) ? p : 0.0;

@@ -15,7 +15,10 @@
 /// An object without observations has no image evidence; a Gaussian pose prior around its
 /// estimate stands in for its term (LikelihoodOptions documents the sigmas): a mixture over the
 /// estimate and its hypotheses weighted by their scores, so the chain can move it only as far as
-/// the knowledge prior pays for.
+/// the knowledge prior pays for. With PosePriorScope::All every observed object's term also
+/// multiplies in the same pose term: the pose estimator's output is a measurement of its own
+/// (its error independent of the keypoints' noise), which pins the depth a monocular camera
+/// with few keypoints leaves open (docs/scene-sensors.md, "The estimate as an observation").
 
 #include <Eigen/Core>
 #include <optional>
@@ -34,6 +37,14 @@ enum class LikelihoodModel {
 [[nodiscard]] std::optional<LikelihoodModel> parse_likelihood_model(const std::string& name);
 [[nodiscard]] const char* likelihood_model_name(LikelihoodModel m);
 
+/// Which objects the Gaussian pose prior around the estimate (and its hypotheses) scores.
+enum class PosePriorScope {
+  Unobserved,  ///< only objects without observations (their only term)
+  All,         ///< every object: observed ones get it on top of their observations' terms
+};
+[[nodiscard]] std::optional<PosePriorScope> parse_pose_prior_scope(const std::string& name);
+[[nodiscard]] const char* pose_prior_scope_name(PosePriorScope s);
+
 struct LikelihoodOptions {
   /// Pose prior for objects without keypoints: std. dev. of the rotation error (the norm of the
   /// axis-angle vector log(R_measured^T R) is Gaussian per axis with this sigma), radians.
@@ -41,6 +52,10 @@ struct LikelihoodOptions {
   double pose_prior_rot_rad = 0.035;
   /// Same for the translation, per axis, metres. Default 0.004 m (4 mm).
   double pose_prior_trans_m = 0.004;
+  /// Default Unobserved (the library's earlier behaviour; right when the estimator derived the
+  /// pose from the same keypoints, which All would count twice). The CLI's default is All
+  /// (measured in docs/scene-eval.md).
+  PosePriorScope pose_prior_scope = PosePriorScope::Unobserved;
   /// Default gaussian: on clean keypoints it is exactly the paper's model, and robust costs
   /// nothing there either (docs/scene-sensors.md measures both).
   LikelihoodModel model = LikelihoodModel::Gaussian;
@@ -74,13 +89,16 @@ class Likelihood {
   [[nodiscard]] double rms_reprojection_px(std::size_t i, const Pose& pose_table) const;
 
   /// Whitened residuals of object i (each keypoint's dx / sigma_x, dy / sigma_y in every camera
-  /// that sees it, then each depth's dz / sigma), multiplied by sqrt of the observation's inlier
-  /// weight when `weights` is given (same length, from inlier_weights). Empty without
+  /// that sees it, then each depth's dz / sigma, then under PosePriorScope::All the pose term's
+  /// six: the rotation vector from the nearest anchor over pose_prior_rot_rad and the
+  /// translation difference over pose_prior_trans_m), multiplied by sqrt of the observation's
+  /// inlier weight when `weights` is given (same length, from inlier_weights). Empty without
   /// observations; NaN entries for points behind a camera.
   [[nodiscard]] Eigen::VectorXd whitened_residuals(std::size_t i, const Pose& pose_table,
                                                    const Eigen::VectorXd* weights = nullptr) const;
   /// Per residual of whitened_residuals: the posterior probability that its observation is an
-  /// inlier under the robust model (1 for every residual under the Gaussian model).
+  /// inlier under the robust model (1 for every residual under the Gaussian model and for the
+  /// pose term's).
   [[nodiscard]] Eigen::VectorXd inlier_weights(std::size_t i, const Pose& pose_table) const;
   [[nodiscard]] const LikelihoodOptions& options() const { return options_; }
 
@@ -115,6 +133,11 @@ class Likelihood {
     double log_outlier = 0;         ///< log(F / (width height))
   };
   [[nodiscard]] double pose_prior(const ObjectTerm& o, const Pose& pose_table) const;
+  /// The anchor of `o` with the largest weighted pose-prior term at `pose_table`.
+  [[nodiscard]] const Anchor& nearest_anchor(const ObjectTerm& o, const Pose& pose_table) const;
+  [[nodiscard]] bool scores_pose(const ObjectTerm& o) const {
+    return o.observations > 0 && options_.pose_prior_scope == PosePriorScope::All;
+  }
   [[nodiscard]] double view_term(const View& v, const Pose& pose_table) const;
   [[nodiscard]] double depth_term(const DepthTerm& d, const Pose& pose_table) const;
 

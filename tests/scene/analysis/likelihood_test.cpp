@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <numbers>
 
+#include "scene/analysis/pnp.hpp"
+#include "scene/analysis/pose_uncertainty.hpp"
 #include "scene/model/camera.hpp"
 #include "tests/scene/synthetic_scene.hpp"
 
@@ -70,6 +73,82 @@ TEST(Likelihood, PosePriorWithoutKeypoints) {
   const double norm = -3 * std::log(0.1 * std::sqrt(2 * std::numbers::pi)) -
                       3 * std::log(0.01 * std::sqrt(2 * std::numbers::pi));
   EXPECT_NEAR(at, norm, 1e-9);
+}
+
+TEST(Likelihood, PosePriorScopeNames) {
+  EXPECT_EQ(parse_pose_prior_scope("all"), PosePriorScope::All);
+  EXPECT_EQ(parse_pose_prior_scope("unobserved"), PosePriorScope::Unobserved);
+  EXPECT_FALSE(parse_pose_prior_scope("every"));
+  EXPECT_STREQ(pose_prior_scope_name(PosePriorScope::All), "all");
+  EXPECT_STREQ(pose_prior_scope_name(PosePriorScope::Unobserved), "unobserved");
+  EXPECT_EQ(LikelihoodOptions{}.pose_prior_scope, PosePriorScope::Unobserved);
+}
+
+TEST(Likelihood, PosePriorOnEveryObjectAddsTheEstimateTerm) {
+  Scene s;
+  s.camera = testing::test_camera();
+  s.table = testing::test_table();
+  std::mt19937_64 rng(5);
+  const Pose truth = testing::make_pose({0.02, 0.01, 0.05});
+  testing::add_object(s, "1", {0.05, 0.04, 0.05}, truth, 14, 1.0, rng);
+  LikelihoodOptions keypoints_only;
+  LikelihoodOptions all;
+  all.pose_prior_scope = PosePriorScope::All;
+  all.pose_prior_rot_rad = 0.05;
+  all.pose_prior_trans_m = 0.004;
+  const Likelihood lk(s, keypoints_only), la(s, all);
+  // At a pose 8 mm (two sigmas) along z and 0.1 rad (two sigmas) about y from the estimate.
+  Pose p = testing::make_pose({0.02, 0.01, 0.058}, 0.1, Eigen::Vector3d::UnitY());
+  const double norm = -3 * std::log(0.05 * std::sqrt(2 * std::numbers::pi)) -
+                      3 * std::log(0.004 * std::sqrt(2 * std::numbers::pi));
+  EXPECT_NEAR(la.object_log_likelihood(0, p) - lk.object_log_likelihood(0, p), norm - 2 - 2, 1e-9);
+  // The whitened residuals carry the same term: six more, 1/2 |r|^2 grows by 4.
+  const Eigen::VectorXd rk = lk.whitened_residuals(0, p), ra = la.whitened_residuals(0, p);
+  ASSERT_EQ(ra.size(), rk.size() + 6);
+  EXPECT_NEAR(0.5 * ra.squaredNorm() - 0.5 * rk.squaredNorm(), 4.0, 1e-9);
+  EXPECT_NEAR(std::abs(ra(rk.size() + 1)), 2.0, 1e-9);  // the rotation about y, in sigmas
+  EXPECT_NEAR(ra(rk.size() + 5), 2.0, 1e-9);            // z, in sigmas
+  EXPECT_EQ(la.inlier_weights(0, p).size(), ra.size());
+  // Without keypoints both scopes give the pose prior alone.
+  Scene bare = s;
+  bare.objects[0].keypoints = {};
+  EXPECT_NEAR(Likelihood(bare, all).object_log_likelihood(0, p), norm - 4, 1e-9);
+}
+
+TEST(Likelihood, PosePriorOnEveryObjectPullsTheFitTowardsTheEstimate) {
+  // 14 keypoints at 1 px leave the depth uncertain by centimetres; the estimate 12 mm off along z
+  // with a 4 mm sigma: the fit moves most of the way to it, and the Laplace covariance shrinks.
+  Scene s;
+  s.camera = testing::test_camera();
+  s.table = testing::test_table();
+  std::mt19937_64 rng(6);
+  const Pose truth = testing::make_pose({0.0, 0.0, 0.04});
+  testing::add_object(s, "1", {0.03, 0.03, 0.04}, truth, 14, 1.0, rng);
+  s.objects[0].pose_table.translation().z() += 0.012;
+  const Likelihood lk(s);
+  LikelihoodOptions all;
+  all.pose_prior_scope = PosePriorScope::All;
+  const Likelihood la(s, all);
+  const auto fk = pnp_pose(s, lk, 0, s.objects[0].pose_table);
+  const auto fa = pnp_pose(s, la, 0, s.objects[0].pose_table);
+  ASSERT_TRUE(fk && fa);
+  const double to_estimate_k = (fk->translation() - s.objects[0].pose_table.translation()).norm();
+  const double to_estimate_a = (fa->translation() - s.objects[0].pose_table.translation()).norm();
+  EXPECT_LT(to_estimate_a, to_estimate_k);
+  EXPECT_LT(to_estimate_a, 0.012);
+  // The fit is the maximum of the combined term.
+  EXPECT_GE(la.object_log_likelihood(0, *fa), la.object_log_likelihood(0, *fk));
+  const auto u_k = pose_uncertainty(s, lk), u_a = pose_uncertainty(s, la);
+  ASSERT_TRUE(u_k[0].from_observations && u_a[0].from_observations);
+  const double worst_k = u_k[0].position_covariance.eigenvalues().real().maxCoeff();
+  const double worst_a = u_a[0].position_covariance.eigenvalues().real().maxCoeff();
+  EXPECT_LT(worst_a, worst_k);
+  // The translation block alone is at most the prior's 4 mm per axis.
+  const auto L = laplace_factor(la, 0, *fa);
+  ASSERT_TRUE(L);
+  const Eigen::Matrix<double, 6, 6> cov = *L * L->transpose();
+  const Eigen::Matrix3d trans = cov.bottomRightCorner<3, 3>();
+  EXPECT_LE(trans.eigenvalues().real().maxCoeff(), 0.004 * 0.004 * 1.001);
 }
 
 TEST(Likelihood, BehindCameraIsMinusInfinity) {
