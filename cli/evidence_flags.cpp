@@ -92,8 +92,8 @@ void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
       ->capture_default_str();
   // The command line's default is measured (docs/scene-eval.md, "Evidence under pose
   // uncertainty"); the library's EvidenceOptions default stays the paper's fixed tolerances.
-  o.prior.evidence.uncertainty_k = 2.0;
-  o.prior.evidence.intersect_uncertainty_k = 1.0;
+  o.prior.evidence.uncertainty_k = 2.5;
+  o.prior.evidence.intersect_uncertainty_k = 2.5;
   cmd.add_option("--evidence-uncertainty", o.prior.evidence.uncertainty_k,
                  "Contact and intersect tolerances of a pair at least K standard deviations of "
                  "its gap (each object's Laplace covariance), stable up to K tilt sigmas; 0: the "

@@ -109,6 +109,8 @@ std::string EvalOptions::validate() const {
   if (repeats < 1 || repeats > 1000)
     return fmt::format("repeats: expected 1..1000, got {}", repeats);
   if (auto e = analyze.validate(); !e.empty()) return "analyze." + e;
+  if (!(max_seconds_per_run >= 0) || !std::isfinite(max_seconds_per_run))
+    return "max_seconds_per_run: must be a non-negative number";
   return {};
 }
 
@@ -158,6 +160,9 @@ SceneEval evaluate_scene(const std::string& name, const Scene& scene, const Scen
     a.marginals.gibbs.sampler.seed = run.seed;
     run.objects.assign(scene.objects.size(), ObjectDecision{kNaN, kNaN});
     const auto t0 = std::chrono::steady_clock::now();
+    if (options.max_seconds_per_run > 0)
+      a.ddmcmc.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double>(options.max_seconds_per_run));
     try {
       SceneAnalysis res;
       if (options.poses == EvalPoses::True) {

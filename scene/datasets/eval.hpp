@@ -31,6 +31,9 @@ struct EvalOptions {
   EvalPoses poses = EvalPoses::Best;  ///< where decisions are taken (default: the analysis)
   std::uint32_t repeats = 1;          ///< runs per scene (default 1), seeds seed, seed + 1, ...
   std::uint64_t seed = 1;             ///< seed of the first repeat (DDMCMC and samplers; default 1)
+  /// Time bound of each run's analysis in seconds, as `scene analyze --max-seconds` for one
+  /// scene: the chain stops at it and the final marginals get what is left. 0 (default): none.
+  double max_seconds_per_run = 0;
   [[nodiscard]] std::string validate() const;
 };
 

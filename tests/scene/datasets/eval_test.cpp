@@ -172,6 +172,29 @@ TEST(Eval, SynthScenesAtTheirTruePosesAreDecidedRight) {
   EXPECT_GE(labelled, 4u);
 }
 
+// --max-seconds of scene eval: a bound on each run's analysis; a chain stopped at once still
+// gives decisions (at its best state so far, the measured poses).
+TEST(Eval, TimeBoundPerRun) {
+  EvalOptions o;
+  o.max_seconds_per_run = -1;
+  EXPECT_EQ(o.validate(), "max_seconds_per_run: must be a non-negative number");
+  o.max_seconds_per_run = 1e-9;
+  EXPECT_EQ(o.validate(), "");
+  const Scene sc = synth_scene(SynthOptions{}, 11, 0).scene;
+  grammar::SourceManager sources;
+  grammar::Diagnostics diags;
+  auto model =
+      load_scene_rules(std::string(KSMC_SOURCE_DIR) + "/rules/tabletop.mln", sc, sources, diags);
+  ASSERT_TRUE(model.has_value()) << diags.render(sources);
+  o.analyze.ddmcmc.iterations = 100000;
+  o.analyze.ddmcmc.min_sweeps = 0;
+  const SceneEval e = evaluate_scene("s", sc, *model, o);
+  ASSERT_EQ(e.runs.size(), 1u);
+  EXPECT_TRUE(e.runs[0].error.empty()) << e.runs[0].error;
+  EXPECT_LT(e.runs[0].seconds, 5.0);  // 100000 iterations would take minutes
+  for (const ObjectDecision& d : e.runs[0].objects) EXPECT_NE(d.false_estimate, Decision::Unknown);
+}
+
 TEST(Plot, EncodesAPngAndRejectsBadInput) {
   LinePlot p;
   p.x = {0, 1, 2, 4, 8};
