@@ -2,17 +2,18 @@
 # Issue #13 measurement (docs/scene-eval.md, "Sensors, outliers and hypotheses"): the harder sets
 # of scripts/make_hard_sets.sh (issue #14: the paper's 640 x 480, f = 525 px camera, 14 keypoints an
 # object, 2 deg / 4 mm, +1 px) observed with each sensor, then `scene eval` on each.
-#   bench/scene/sensor_sets.sh OUT [COUNT] [SEED]
+#   [RULES=rules/FILE.mln] bench/scene/sensor_sets.sh OUT [COUNT] [SEED] [scene eval flags...]
 # Sensors: stereo (baseline 0.12 m), rgbd (c0 0.5 mm, c2 1.4e-3 / m), mono, mono with 10 % outliers
 # (evaluated with --likelihood robust and gaussian). Kinds: fig1, towers, objects15 (COUNT scenes,
 # default 20; objects15 at most 10). Runs under nice; each eval is bounded by timeout 1200 s.
 set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 ksmc=${KSMC:-$root/build/cli/ksmc}
-rules=$root/rules/tabletop.mln
+rules=${RULES:-$root/rules/tabletop.mln}
 out=${1:?OUT}
 count=${2:-20}
 seed=${3:-1001}
+shift $(( $# < 3 ? $# : 3 ))
 big=$(( count < 10 ? count : 10 ))
 cam="--image-width 640 --image-height 480 --focal-px 525 --keypoints-per-object 14
      --pose-noise 2,4 --keypoint-noise 1"
@@ -40,7 +41,7 @@ for kind in fig1 towers objects15; do
     for lik in $likelihoods; do
       start=$(date +%s.%N)
       result=$(timeout 1200 nice "$ksmc" scene eval "$dir" -r "$rules" --likelihood "$lik" \
-               -o "$dir.$lik.txt" && grep -E "^correct" "$dir.$lik.txt")
+               "$@" -o "$dir.$lik.txt" && grep -E "^correct" "$dir.$lik.txt")
       end=$(date +%s.%N)
       echo "$sensor $kind $lik: $result (wall $(echo "$end - $start" | bc) s)"
     done
