@@ -10,6 +10,7 @@ add_library(ksmc_grammar
   print.cpp
   dialect.cpp
   dialect_syntax.cpp
+  numeric_expr.cpp
   x3/grammar.cpp
 )
 add_library(ksmc::grammar ALIAS ksmc_grammar)

@@ -21,10 +21,13 @@ struct Term {
   bool plus = false;          ///< Alchemy `+x`: one weight per constant of x
   bool exist_unique = false;  ///< pracmln `?x` variable marker (PRACGrammar), kept for diagnostics
   std::vector<Term> args;     ///< Function arguments
+  /// RockIt `[x + 1]` (an arithmetic term, kind Function, name "[]"): the text between the
+  /// brackets, read by engine/model (grammar/numeric_expr.hpp).
+  std::string expression;
   SourceLoc loc;  ///< ignored by == (as for Formula), so parse -> print -> re-parse compares
   friend bool operator==(const Term& a, const Term& b) {
     return a.kind == b.kind && a.name == b.name && a.quoted == b.quoted && a.plus == b.plus &&
-           a.exist_unique == b.exist_unique && a.args == b.args;
+           a.exist_unique == b.exist_unique && a.args == b.args && a.expression == b.expression;
   }
 };
 
@@ -100,10 +103,14 @@ struct PredicateDecl {
   bool closed_world = false;  ///< Tuffy `*` prefix
   /// pracmln `#fuzzy` before the declaration: atoms have truth degrees in [0, 1] (evidence).
   bool fuzzy = false;
+  /// RockIt `sum(x, y, z) := [x + y == z]` (a numeric predicate): the expression without the
+  /// brackets; `args` hold the variable names (as types). Empty for other predicates.
+  std::string definition;
+  SourceLoc definition_loc;  ///< the expression's first character
   SourceLoc loc;
   friend bool operator==(const PredicateDecl& a, const PredicateDecl& b) {
     return a.name == b.name && a.args == b.args && a.closed_world == b.closed_world &&
-           a.fuzzy == b.fuzzy;
+           a.fuzzy == b.fuzzy && a.definition == b.definition;
   }
 };
 

@@ -117,7 +117,16 @@ void scan_line(std::string_view line, std::size_t base, Found& f) {
       i = e - 1;
       continue;
     }
-    if (rest.substr(0, 2) == ":-") {
+    if (rest.substr(0, 2) == ":=") {
+      note(f.rockit, Dialect::Rockit, base + i, "a numeric predicate ':='");
+    } else if (c == '[' && i > first) {
+      // `[x+1]` as a term: after '(' or ','.
+      std::size_t p = i;
+      while (p > first && (line[p - 1] == ' ' || line[p - 1] == '\t')) --p;
+      if (line[p - 1] == '(' || line[p - 1] == ',') {
+        note(f.rockit, Dialect::Rockit, base + i, "an arithmetic term '[...]'");
+      }
+    } else if (rest.substr(0, 2) == ":-") {
       note(f.lomrf, Dialect::Lomrf, base + i, "a definite clause ':-'");
     } else if (c == '$' && i + 1 < line.size() && ident_char(line[i + 1])) {
       note(f.pracmln, Dialect::Pracmln, base + i, "a weight variable '$name'");

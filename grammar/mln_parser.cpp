@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "grammar/dialect_syntax.hpp"
+#include "grammar/numeric_expr.hpp"
 #include "grammar/parse.hpp"
 #include "grammar/scan.hpp"
 #include "grammar/x3/grammar.hpp"
@@ -340,6 +341,85 @@ void parse_dialect_statement(MlnState& st, const ParseContext& pc, const std::st
   st.out.statements.push_back(std::move(s));
 }
 
+/// The offset of a top-level `:=` (outside quotes) in the statement, if any.
+std::optional<std::size_t> definition_sign(const std::string& text, StatementRange r) {
+  bool quoted = false;
+  for (std::size_t i = r.begin; i + 1 < r.end; ++i) {
+    if (text[i] == '"') quoted = !quoted;
+    if (!quoted && text[i] == ':' && text[i + 1] == '=') return i;
+  }
+  return std::nullopt;
+}
+
+/// RockIt `name(x, y, z) := [x + y == z]`: a numeric predicate declaration (its expression is
+/// checked here; engine/model evaluates it). The unbracketed form `name(x) := x > 1`, which
+/// the corpus's older numeric files write, is read too.
+void parse_numeric_definition(MlnState& st, const ParseContext& pc, const std::string& text,
+                              StatementRange r, std::size_t sign) {
+  const char* at = text.data() + sign;
+  if (st.options.dialect != Dialect::Rockit) {
+    throw SyntaxError(at, "numeric predicate definitions (':=', RockIt) need --dialect rockit");
+  }
+  std::size_t left_end = sign;
+  while (left_end > r.begin && std::isspace(static_cast<unsigned char>(text[left_end - 1]))) {
+    --left_end;
+  }
+  ast::Statement s;
+  s.kind = ast::Statement::Kind::Predicate;
+  if (!detail::parse_predicate_decl(pc, text.data() + r.begin, text.data() + left_end,
+                                    s.predicate) ||
+      s.predicate.args.empty()) {
+    throw SyntaxError(text.data() + r.begin,
+                      "expected 'name(x, y, ...)' before ':=' (a numeric predicate and the "
+                      "variables of its expression)");
+  }
+  std::set<std::string> names;
+  for (const ast::ArgDecl& a : s.predicate.args) {
+    if (a.marker != ast::ArgDecl::Marker::None) {
+      throw SyntaxError(text.data() + r.begin, "no '!' or '?' in a numeric predicate's arguments");
+    }
+    if (!names.insert(a.type).second) {
+      throw SyntaxError(text.data() + r.begin,
+                        "'" + a.type + "' names two arguments of '" + s.predicate.name + "'");
+    }
+  }
+  std::size_t b = detail::skip_space(text, sign + 2, r.end);
+  std::size_t e = r.end;
+  if (b < e && text[b] == '[') {
+    if (text[e - 1] != ']') {
+      throw SyntaxError(text.data() + b,
+                        "expected ']' to close the expression at the end of the "
+                        "line");
+    }
+    ++b;
+    --e;
+  }
+  if (detail::skip_space(text, b, e) >= e) {
+    throw SyntaxError(text.data() + b, "expected an expression after ':='");
+  }
+  s.predicate.definition = text.substr(b, e - b);
+  s.predicate.definition_loc = pc.loc(text.data() + b);
+  numeric::ParseError error;
+  auto expr = numeric::parse(s.predicate.definition, error);
+  if (!expr) throw SyntaxError(text.data() + b + error.offset, error.message);
+  for (const std::string& v : expr->variables) {
+    if (names.count(v) == 0) {
+      throw SyntaxError(text.data() + b, "'" + v + "' in the expression is not an argument of '" +
+                                             s.predicate.name + "'");
+    }
+  }
+  if (!expr->is_boolean()) {
+    throw SyntaxError(text.data() + b,
+                      "the expression of a numeric predicate must be a comparison or a Boolean "
+                      "combination of comparisons ('==', '<', '&&', NOT(...), ...)");
+  }
+  if (!st.declared.insert(s.predicate.name).second) {
+    throw SyntaxError(text.data() + r.begin,
+                      "predicate '" + s.predicate.name + "' is already declared");
+  }
+  st.out.statements.push_back(std::move(s));
+}
+
 void parse_source(MlnState& st, std::uint32_t file, const fs::path& dir, int depth) {
   std::vector<detail::ScanError> scan_errors;
   const std::string text = detail::blank_comments(st.sources.text(file), scan_errors);
@@ -351,6 +431,14 @@ void parse_source(MlnState& st, std::uint32_t file, const fs::path& dir, int dep
   for (StatementRange r : detail::split_mln_statements(text)) {
     if (text[r.begin] == '#') {
       handle_directive(st, file, text, r, dir, depth);
+      continue;
+    }
+    if (auto sign = definition_sign(text, r)) {
+      try {
+        parse_numeric_definition(st, pc, text, r, *sign);
+      } catch (const SyntaxError& e) {
+        st.diags.error(pc.loc(e.where), e.what());
+      }
       continue;
     }
     const detail::DialectShape shape = detail::find_dialect_shape(text, r);

@@ -64,6 +64,7 @@ std::string print_term(const ast::Term& t) {
       t.args.size() == 1) {
     return print_term(t.args[0]) + t.name;  // LoMRF successor
   }
+  if (t.kind == ast::Term::Kind::Function && t.name == "[]") return "[" + t.expression + "]";
   std::string out;
   if (t.plus) out += '+';
   if (t.exist_unique) out += '?';
@@ -170,6 +171,7 @@ std::string print_mln(const ast::MlnFile& file) {
           if (p.args[i].marker == ast::ArgDecl::Marker::AtMostOne) out += '?';
         }
         out += ")";
+        if (!p.definition.empty()) out += " := [" + p.definition + "]";  // RockIt
         break;
       }
       case ast::Statement::Kind::Function: {

@@ -290,11 +290,28 @@ std::optional<ScanError> check_mln_statement(std::string_view s, StatementRange 
           return ScanError{i, "definite clauses (':-', LoMRF) need --dialect lomrf"};
         }
         if (i + 1 < e && s[i + 1] == '=') {
-          return ScanError{i, "numeric predicate definitions (':=', RockIt) are not supported yet"};
+          return ScanError{i, dialect == Dialect::Rockit
+                                  ? "a numeric predicate definition 'name(x, ...) := [expression]' "
+                                    "must be a line of its own"
+                                  : "numeric predicate definitions (':=', RockIt) need --dialect "
+                                    "rockit"};
         }
         return ScanError{i, "unknown character ':'"};
-      case '[':
-        return ScanError{i, "arithmetic terms ('[x+1]', RockIt) are not supported yet"};
+      case '[': {
+        if (dialect != Dialect::Rockit) {
+          return ScanError{i, "arithmetic terms ('[x+1]', RockIt) need --dialect rockit"};
+        }
+        // RockIt: the expression runs to the first ']' (engine/model reads it).
+        std::size_t close = i + 1;
+        while (close < e && s[close] != ']' && s[close] != '\n') ++close;
+        if (close >= e || s[close] != ']') {
+          return ScanError{i, "unterminated arithmetic term: missing ']'"};
+        }
+        i = close;
+        continue;
+      }
+      case ']':
+        return ScanError{i, "']' without '['"};
       case '|': {
         // `|x| F <= n` (RockIt) counts the true groundings of F over x; elsewhere a '|' is
         // most likely meant as "or".

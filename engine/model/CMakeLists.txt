@@ -7,6 +7,7 @@ add_library(ksmc_model
   formula_builder.cpp
   expansion.cpp
   evidence_builder.cpp
+  numeric.cpp
   weight_expr.cpp
   model_text.cpp
   evidence_warnings.cpp

@@ -83,6 +83,8 @@ std::optional<BuiltModel> build_model(const ast::MlnFile& mln,
 
   // The built-in successor functions over the final domains (only when all went well: a
   // failed database was dropped above).
+  // RockIt's numeric extension first: its values are constants the successors may use.
+  if (diags.error_count() == errors_before) detail::add_numeric_atoms(ctx, out.databases);
   if (diags.error_count() == errors_before) detail::add_successor_atoms(ctx, out.databases);
 
   for (std::size_t p = 0; p < ctx.model.predicates.size(); ++p) {

@@ -13,6 +13,7 @@
 #include "engine/model/model.hpp"
 #include "grammar/ast.hpp"
 #include "grammar/diagnostics.hpp"
+#include "grammar/numeric_expr.hpp"
 
 namespace ksmc::engine::detail {
 
@@ -75,6 +76,39 @@ class BuildContext {
   };
   std::vector<Successor> successors;
 
+  /// RockIt `[expr]` terms (docs/dialects.md): each occurrence is the built-in function
+  /// predicate `arith__n(value, vars...)` (closed world) whose true atoms add_numeric_atoms
+  /// computes over the final domains, adding the values to the result type's domain.
+  struct Arithmetic {
+    PredId pred;
+    grammar::numeric::Expression expr;
+    std::string text;  ///< `[x + 1]` for messages
+    SourceLoc loc;
+    TypeId result;
+    /// A closed-world (`*`) literal of the clause over the expression's variables: a binding
+    /// that makes it true in every database satisfies the clause whatever the value is, so
+    /// its value is not needed (RockIt grounds only the clauses its evidence does not
+    /// satisfy).
+    struct Filter {
+      PredId pred;
+      bool positive = true;
+      std::vector<int> slot;          ///< per argument: index of the expression variable, or -1
+      std::vector<ConstId> constant;  ///< per argument, when slot is -1
+    };
+    std::vector<Filter> filters;
+    std::vector<std::uint32_t> formula_vars;  ///< the expression's variables in the formula
+  };
+  std::vector<Arithmetic> arithmetic;
+  /// RockIt `name(x, y) := [expr]`: a closed-world predicate over `int_` whose true atoms
+  /// are the tuples of the final domain where the expression holds.
+  struct NumericPredicate {
+    PredId pred;
+    grammar::numeric::Expression expr;
+    std::vector<std::uint32_t> slot;  ///< per expression variable: its argument position
+    SourceLoc loc;
+  };
+  std::vector<NumericPredicate> numeric_predicates;
+
   /// pracmln `#fuzzy` predicates: the truth degree of each atom the evidence gives (a soft
   /// value `0.2 is_a(S, C)`, 1 for a true atom, 0 for a false one), by predicate index; and
   /// the database that gave them (fuzzy evidence in several databases is not supported yet).
@@ -129,6 +163,14 @@ void expand_formula(BuildContext& ctx, PendingFormula&& pending, std::vector<Wei
 /// final domains, appended to every database (one database is made when there is none):
 /// `succ__t(m, n)` for every pair of constants of t named by integers with m = n + delta.
 void add_successor_atoms(BuildContext& ctx, std::vector<Database>& databases);
+
+/// RockIt `name(x, y) := [expr]` (ast::PredicateDecl::definition): its predicate over `int_`.
+void add_numeric_predicate(BuildContext& ctx, const ast::PredicateDecl& decl);
+/// RockIt's numeric extension over the final domains, appended to every database (one is made
+/// when there is none): first the `[expr]` values, in rounds until no new constant appears
+/// (an error when they keep growing a domain), then the true atoms of the numeric predicates.
+/// False after a located error.
+bool add_numeric_atoms(BuildContext& ctx, std::vector<Database>& databases);
 
 /// One evidence database; nullopt when it had errors.
 std::optional<Database> build_database(BuildContext& ctx, const ast::Database& db);

@@ -221,6 +221,10 @@ PredId BuildContext::successor_predicate(TypeId t, int delta, SourceLoc use) {
 }
 
 void add_predicate(BuildContext& ctx, const ast::PredicateDecl& decl) {
+  if (!decl.definition.empty()) {
+    add_numeric_predicate(ctx, decl);
+    return;
+  }
   PredicateInfo info;
   info.name = decl.name;
   info.closed_world_decl = decl.closed_world;

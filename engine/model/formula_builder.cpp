@@ -1,5 +1,6 @@
 // From an AST formula statement to a typed model formula: scoped variables, type inference,
 // constants into domains, weights (DESIGN.md "Language" and "Semantics").
+#include <algorithm>
 #include <cmath>
 
 #include "engine/model/builder_internal.hpp"
@@ -40,6 +41,8 @@ class Converter {
   }
 
   bool failed() const { return failed_; }
+  /// Indices into BuildContext::arithmetic of the `[expr]` terms of this formula.
+  const std::vector<std::size_t>& arithmetic() const { return arithmetic_; }
 
   Formula convert(const ast::Formula& f) {
     using Kind = ast::Formula::Kind;
@@ -203,6 +206,7 @@ class Converter {
         // `succ`): the successor / predecessor in an integer domain.
         if (t.name == "++" || t.name == "--")
           return successor_term(t, type, t.name == "++" ? 1 : -1);
+        if (t.name == "[]") return arithmetic_term(t, type);
         if (t.name == "succ" && !ctx_.model.find_predicate(t.name)) {
           return successor_term(t, type, 1);
         }
@@ -303,6 +307,88 @@ class Converter {
       return Term::constant(ctx_.model.constants.intern(t.name));
     }
     return function_literal(t, type, ctx_.successor_predicate(*type, delta, t.loc));
+  }
+
+  /// RockIt `[expr]`: a fresh variable v of the argument's type with the antecedent
+  /// `arith__n(v, vars...)`, a built-in function whose mappings add_numeric_atoms computes
+  /// (its argument types are the variables' types, set once the formula is typed). Without
+  /// variables, the value itself.
+  Term arithmetic_term(const ast::Term& t, std::optional<TypeId> type) {
+    const std::string shown = "[" + t.expression + "]";
+    grammar::numeric::ParseError error;
+    auto expr = grammar::numeric::parse(t.expression, error);
+    if (!expr) {
+      SourceLoc at = t.loc;
+      at.col += static_cast<std::uint32_t>(1 + error.offset);
+      fail(at, fmt::format("{} (in the arithmetic term '{}')", error.message, shown));
+      return Term::constant(ctx_.model.constants.intern(shown));
+    }
+    if (!type) {
+      fail(t.loc, fmt::format("the type of '{}' is not known here; use it as an argument of a "
+                              "predicate",
+                              shown));
+      return Term::constant(ctx_.model.constants.intern(shown));
+    }
+    if (expr->variables.empty()) {
+      auto v = grammar::numeric::evaluate(*expr, {});
+      if (!v) {
+        fail(t.loc, fmt::format("'{}' has no value (a division by zero, or a square root or "
+                                "logarithm out of its domain)",
+                                shown));
+        return Term::constant(ctx_.model.constants.intern(shown));
+      }
+      ConstId c = ctx_.model.constants.intern(grammar::numeric::java_double_string(*v));
+      if (!ctx_.add_constant(*type, c, t.loc)) failed_ = true;
+      return Term::constant(c);
+    }
+    PredicateInfo info;
+    info.name = fmt::format("arith__{}", ctx_.arithmetic.size() + 1);
+    while (ctx_.model.find_predicate(info.name)) info.name += '_';
+    info.function = true;
+    info.closed_world_decl = true;
+    info.decl = t.loc;
+    info.arg_types.assign(expr->variables.size() + 1, *type);  // set after typing
+    info.arg_constraints.assign(expr->variables.size() + 1, ArgConstraint::None);
+    info.arg_constraints[0] = ArgConstraint::AtMostOne;
+    const PredId id = make_id<PredId>(ctx_.model.predicates.size());
+    ctx_.model.predicate_index.emplace(info.name, id);
+    ctx_.model.predicates.push_back(std::move(info));
+    ctx_.pred_used.push_back(true);
+
+    Formula lit;
+    lit.op = Op::Atom;
+    lit.pred = id;
+    lit.loc = t.loc;
+    lit.terms.push_back(Term::var(0));  // the value, set below
+    bool local = false;
+    BuildContext::Arithmetic a;
+    for (const std::string& name : expr->variables) {
+      ast::Term v;
+      v.kind = ast::Term::Kind::Variable;
+      v.name = name;
+      v.loc = t.loc;
+      Term term = term_of(v, std::nullopt);
+      if (info_[term.id].bound) local = true;
+      a.formula_vars.push_back(term.id);
+      lit.terms.push_back(term);
+    }
+    const std::uint32_t value = new_variable(fmt::format("fv{}_arith", ++function_vars_));
+    VarInfo& vi = info_[value];
+    vi.type = *type;
+    vi.typed_at = t.loc;
+    vi.first_use = t.loc;
+    vi.uses = 2;
+    vi.bound = local;
+    lit.terms[0] = Term::var(value);
+    a.pred = id;
+    a.expr = std::move(*expr);
+    a.text = shown;
+    a.loc = t.loc;
+    a.result = *type;
+    arithmetic_.push_back(ctx_.arithmetic.size());
+    ctx_.arithmetic.push_back(std::move(a));
+    (local ? local_functions_ : top_functions_).push_back(std::move(lit));
+    return Term::var(value);
   }
 
   Term function_literal(const ast::Term& t, std::optional<TypeId> type, PredId pred) {
@@ -435,10 +521,79 @@ class Converter {
   std::vector<std::uint32_t> path_;
   std::vector<Formula> top_functions_;    ///< antecedents of the whole formula
   std::vector<Formula> local_functions_;  ///< antecedents of the atom being converted
+  std::vector<std::size_t> arithmetic_;
   int function_vars_ = 0;
   int literals_ = 0;  ///< atoms and equalities
   bool failed_ = false;
 };
+
+/// The literals of a formula read as a clause (through `v`, `=>`, `!` and `!(a ^ b)`), with
+/// their signs.
+void clause_literals(const Formula& f, bool positive,
+                     std::vector<std::pair<const Formula*, bool>>& out) {
+  switch (f.op) {
+    case Op::Atom:
+      out.emplace_back(&f, positive);
+      break;
+    case Op::Not:
+      clause_literals(f.children[0], !positive, out);
+      break;
+    case Op::Or:
+      if (positive)
+        for (const Formula& c : f.children) clause_literals(c, true, out);
+      break;
+    case Op::And:
+      if (!positive)
+        for (const Formula& c : f.children) clause_literals(c, false, out);
+      break;
+    case Op::Implies:
+      if (positive) {
+        clause_literals(f.children[0], false, out);
+        clause_literals(f.children[1], true, out);
+      }
+      break;
+    default:
+      break;
+  }
+}
+
+/// An `[expr]` term's argument types (its variables' types) and its closed-world filters
+/// (BuildContext::Arithmetic::Filter): the clause's literals of `*` predicates whose
+/// variables are all the expression's.
+void finish_arithmetic(BuildContext& ctx, const WeightedFormula& wf, BuildContext::Arithmetic& a) {
+  PredicateInfo& info = ctx.model.predicates[index(a.pred)];
+  for (std::size_t j = 0; j < a.formula_vars.size(); ++j) {
+    info.arg_types[j + 1] = wf.variables[a.formula_vars[j]].type;
+  }
+  std::vector<std::pair<const Formula*, bool>> literals;
+  clause_literals(wf.formula, true, literals);
+  for (const auto& [lit, positive] : literals) {
+    const PredicateInfo& p = ctx.model.predicate(lit->pred);
+    if (!p.closed_world_decl || p.function || p.fuzzy) continue;
+    bool numeric = false;
+    for (const auto& np : ctx.numeric_predicates) numeric = numeric || np.pred == lit->pred;
+    if (numeric) continue;
+    BuildContext::Arithmetic::Filter f;
+    f.pred = lit->pred;
+    f.positive = positive;
+    bool usable = true;
+    for (const Term& t : lit->terms) {
+      if (t.kind == Term::Kind::Constant) {
+        f.slot.push_back(-1);
+        f.constant.push_back(make_id<ConstId>(t.id));
+        continue;
+      }
+      auto it = std::find(a.formula_vars.begin(), a.formula_vars.end(), t.id);
+      if (it == a.formula_vars.end()) {
+        usable = false;
+        break;
+      }
+      f.slot.push_back(static_cast<int>(it - a.formula_vars.begin()));
+      f.constant.push_back(ConstId{});
+    }
+    if (usable) a.filters.push_back(std::move(f));
+  }
+}
 
 }  // namespace
 
@@ -454,6 +609,9 @@ std::optional<PendingFormula> build_formula(BuildContext& ctx, const ast::Formul
   Converter conv(ctx, wf, pending);
   wf.formula = conv.with_functions(conv.convert(decl.formula));
   conv.finish();
+  if (!conv.failed()) {
+    for (std::size_t k : conv.arithmetic()) finish_arithmetic(ctx, wf, ctx.arithmetic[k]);
+  }
 
   for (const std::string& name : decl.unique_variables) {
     std::optional<std::uint32_t> var;

@@ -271,10 +271,20 @@ auto const set_named = [](auto& ctx) {
   }
   _val(ctx) = std::move(t);
 };
+/// RockIt `[x + 1]`: an arithmetic term, its text kept for engine/model.
+x3::rule<struct arith_text_, std::string> const arith_text = "an arithmetic term";
+auto const arith_text_def = x3::lexeme['[' >> *(x3::char_ - ']' - '\n') >> ']'];
+auto const set_arith = [](auto& ctx) {
+  ast::Term t;
+  t.kind = ast::Term::Kind::Function;
+  t.name = "[]";
+  t.expression = std::move(_attr(ctx));
+  _val(ctx) = std::move(t);
+};
 auto const set_args = [](auto& ctx) { _val(ctx) = ArgList{std::move(_attr(ctx))}; };
 auto const args_def = (('(' >> term_list) > rparen)[set_args];
-auto const term_body_def =
-    quoted[set_quoted] | number_text[set_number] | (ident >> -args)[set_named];
+auto const term_body_def = arith_text[set_arith] | quoted[set_quoted] | number_text[set_number] |
+                           (ident >> -args)[set_named];
 
 auto const set_term = [](auto& ctx) {
   auto& a = _attr(ctx);
@@ -757,6 +767,7 @@ auto const end_query_def = x3::eoi;
 auto const query_list_def = (query_item >> *(',' > query_item)) > end_query;
 
 BOOST_SPIRIT_DEFINE(successor)
+BOOST_SPIRIT_DEFINE(arith_text)
 BOOST_SPIRIT_DEFINE(term_list, const_list, args, andor_op, ident, quoted, number_text, rparen,
                     rbrace, term_body, term, const_core, const_term, atom, equality, negation,
                     variable, quantified, paren, zero_atom, unary, chain_step, chain, imp, formula,

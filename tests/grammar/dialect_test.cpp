@@ -35,6 +35,9 @@ TEST(DetectDialect, ByConstruct) {
   EXPECT_EQ(detected("* prop(Prop)\n|c| !p(c) v q(c) <= 1\n"), Dialect::Rockit);
   EXPECT_EQ(detected("red(x)\nconf: !redConf(x,conf) v red(x)\n"), Dialect::Rockit);
   EXPECT_EQ(detected("*p(t, float_)\nq(t)\n"), Dialect::Rockit);
+  // RockIt's numeric extension, before Tuffy's `*` declarations.
+  EXPECT_EQ(detected("*val(int_)\nsum(int_)\n!val(x) v sum([x+1]).\n"), Dialect::Rockit);
+  EXPECT_EQ(detected("lt(x, y) := [x < y]\n"), Dialect::Rockit);
   EXPECT_EQ(detected("InitiatedAt(f, t) => HoldsAt(f, t++).\n"), Dialect::Lomrf);
   EXPECT_EQ(detected("2 H(x) :- B(x)\n"), Dialect::Lomrf);
   EXPECT_EQ(detected("0 shape(?c, +?s) ^ object(?c, +?o)\n"), Dialect::Pracmln);
@@ -63,6 +66,54 @@ TEST(RockitSyntax, WeightVariable) {
   EXPECT_EQ(message_lines(a.rendered),
             "test.mln:2:1: error: weight variables ('conf:' weights of RockIt/Tuffy) need "
             "--dialect rockit or tuffy\n");
+}
+
+TEST(RockitSyntax, NumericPredicateAndArithmeticTerm) {
+  auto r = parse_mln(
+      "sum(x, y, z) := [x + y == z]\nlt(a, b) := a < b\n*v(int_)\nq(int_, int_)\n"
+      "!v(x) v q(x, [x+1]).\n",
+      Dialect::Rockit);
+  EXPECT_EQ(r.rendered, "");
+  ASSERT_EQ(r.file.statements.size(), 5u);
+  const ast::PredicateDecl& sum = r.file.statements[0].predicate;
+  EXPECT_EQ(sum.name, "sum");
+  EXPECT_EQ(sum.definition, "x + y == z");
+  EXPECT_EQ(sum.definition_loc.col, 18u);
+  EXPECT_EQ(r.file.statements[1].predicate.definition, "a < b");  // the unbracketed form
+  const ast::Term& t = formula_at(r).children[1].args[1];
+  EXPECT_EQ(t.kind, ast::Term::Kind::Function);
+  EXPECT_EQ(t.expression, "x+1");
+  // Printed and read back.
+  EXPECT_NE(print_mln(r.file).find("sum(x, y, z) := [x + y == z]"), std::string::npos);
+  EXPECT_NE(print_mln(r.file).find("q(x, [x+1])"), std::string::npos);
+  auto again = parse_mln(print_mln(r.file), Dialect::Rockit);
+  EXPECT_EQ(again.rendered, "");
+  EXPECT_TRUE(again.file == r.file);
+  // Elsewhere: an error naming the dialect.
+  auto a = parse_mln("lt(x, y) := [x < y]\nq(t)\nq([t+1])\n");
+  EXPECT_EQ(message_lines(a.rendered),
+            "test.mln:1:10: error: numeric predicate definitions (':=', RockIt) need --dialect "
+            "rockit\n"
+            "test.mln:3:3: error: arithmetic terms ('[x+1]', RockIt) need --dialect rockit\n");
+}
+
+TEST(RockitSyntax, NumericPredicateErrors) {
+  auto r = parse_mln(
+      "s(x, y) := [x + y]\nlt(x, y) := [x < z]\ngt(x, y) := [x > y\n"
+      "e(x!, y) := [x == y]\nb(x) := [foo(x) > 1]\nc(x, x) := [x > 1]\n"
+      ":= [1 > 0]\nq(t)\nq([t+1\n",
+      Dialect::Rockit);
+  EXPECT_EQ(message_lines(r.rendered),
+            "test.mln:1:13: error: the expression of a numeric predicate must be a comparison or "
+            "a Boolean combination of comparisons ('==', '<', '&&', NOT(...), ...)\n"
+            "test.mln:2:14: error: 'z' in the expression is not an argument of 'lt'\n"
+            "test.mln:3:13: error: expected ']' to close the expression at the end of the line\n"
+            "test.mln:4:1: error: no '!' or '?' in a numeric predicate's arguments\n"
+            "test.mln:5:10: error: unknown function 'foo'\n"
+            "test.mln:6:1: error: 'x' names two arguments of 'c'\n"
+            "test.mln:7:1: error: expected 'name(x, y, ...)' before ':=' (a numeric predicate "
+            "and the variables of its expression)\n"
+            "test.mln:9:3: error: unterminated arithmetic term: missing ']'\n");
 }
 
 TEST(RockitSyntax, CardinalityAtMostOne) {

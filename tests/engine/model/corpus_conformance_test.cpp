@@ -26,11 +26,15 @@ struct CorpusCase {
   /// Invalid: a fragment of the first error.
   const char* reason = "";
   grammar::Dialect dialect = grammar::Dialect::Alchemy;
+  /// Clean: the printed model reads back (in the Alchemy dialect) to the same text. Not for
+  /// RockIt's numeric extension, whose derived mappings are evidence (as for `t++`).
+  bool round_trip = true;
 };
 
 std::ostream& operator<<(std::ostream& os, const CorpusCase& c) { return os << c.model; }
 
 constexpr auto kPrac = grammar::Dialect::Pracmln;
+constexpr auto kRockit = grammar::Dialect::Rockit;
 
 // Status of every model, with the evidence it is checked against where the two belong together.
 // Unsupported: the reason is part of the first error. Invalid: the corpus file itself is
@@ -269,6 +273,60 @@ const std::vector<CorpusCase> kCorpusCases = {
      Expect::Clean,
      "",
      kPrac},
+    // RockIt's numeric extension (`:=` predicates, `[x+1]` terms), with the evidence of each.
+    {"rockit/numeric_examples/prog_ae.mln",
+     {"rockit/numeric_examples/evidence_ae.db"},
+     Expect::Clean,
+     "",
+     kRockit,
+     false},
+    {"rockit/numeric_examples/prog_np.mln",
+     {"rockit/numeric_examples/evidence_np.db"},
+     Expect::Clean,
+     "",
+     kRockit,
+     false},
+    {"rockit/numeric_examples/prog_speed.mln",
+     {"rockit/numeric_examples/evidence_speed.db"},
+     Expect::Unsupported,
+     "keep adding constants to the domain of 't'",
+     kRockit},
+    {"rockit/numeric_generic/prog1.mln",
+     {"rockit/numeric_generic/data1_1.db"},
+     Expect::Clean,
+     "",
+     kRockit,
+     false},
+    {"rockit/numeric_generic/prog_basic.mln",
+     {"rockit/numeric_generic/data_basic.db"},
+     Expect::Clean,
+     "",
+     kRockit,
+     false},
+    {"rockit/numeric_generic/prog_calc.mln",
+     {"rockit/numeric_generic/data_calc.db"},
+     Expect::Clean,
+     "",
+     kRockit,
+     false},
+    {"rockit/numeric_generic/prog_function.mln",
+     {"rockit/numeric_generic/data_function.db"},
+     Expect::Clean,
+     "",
+     kRockit,
+     false},
+    {"rockit/numeric_generic/prog_interval.mln",
+     {"rockit/numeric_generic/data_interval.db"},
+     Expect::Clean,
+     "",
+     kRockit,
+     false},
+    {"rockit/numeric_grounding/prog_basic_grounding.mln",
+     {"rockit/numeric_grounding/data_basic_grounding.db"},
+     Expect::Clean,
+     "",
+     kRockit,
+     false},
     {"synthetic-smokers/smoking-bench-trans.mln", {"synthetic-smokers/smk150.db"}, Expect::Clean},
     {"synthetic-smokers/smoking-bench.mln", {"synthetic-smokers/smk60.db"}, Expect::Clean},
 };
@@ -299,6 +357,7 @@ TEST_P(Corpus, ChecksAsListed) {
     EXPECT_FALSE(diags.has_errors()) << text;
     ASSERT_TRUE(built) << text;
     EXPECT_GE(built->databases.size(), c.evidence.size());
+    if (!c.round_trip) return;
     // The normalized model reads back to the same text (fully parenthesized, so in any dialect).
     const std::string printed = print_model(built->model);
     grammar::Diagnostics again(grammar::WarningOptions{true, {}, false});
