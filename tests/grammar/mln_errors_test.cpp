@@ -117,8 +117,8 @@ INSTANTIATE_TEST_SUITE_P(
                     "test.mln:3:1: error: linked-in C++ functions and predicates ('#include "
                     "\"functions.cpp\"', Alchemy) are not supported yet\n"},
         Unsupported{"sum(x,y,z) := [x+y == z]",
-                    "test.mln:3:12: error: numeric predicate definitions (':=', RockIt) are not "
-                    "supported yet\n"},
+                    "test.mln:3:12: error: numeric predicate definitions (':=', RockIt) need "
+                    "--dialect rockit\n"},
         Unsupported{"$n = 5",
                     "test.mln:3:1: error: weight variables ('$name', ProbCog) are not supported "
                     "yet\n"},
@@ -132,8 +132,8 @@ INSTANTIATE_TEST_SUITE_P(
                     "test.mln:3:7: error: '!' after a formula argument (Alchemy's 'p(x, y!)' "
                     "shorthand) is not supported yet; declare the argument with '!' instead\n"},
         Unsupported{"!p(x) v sum([x+1])",
-                    "test.mln:3:13: error: arithmetic terms ('[x+1]', RockIt) are not supported "
-                    "yet\n"}));
+                    "test.mln:3:13: error: arithmetic terms ('[x+1]', RockIt) need --dialect "
+                    "rockit\n"}));
 
 TEST(MlnErrors, RecoveryReportsEveryError) {
   const std::string text =
