@@ -136,6 +136,13 @@ bool world_assumptions(const Model& model, const Database& db,
       diags.error(SourceLoc{},
                   "predicate " + info.name + " is listed both as closed-world and as open-world");
       ok = false;
+    } else if (info.computed && is_query[p] != 0) {
+      // Opening it would infer atoms that the expression decides (a silent wrong answer).
+      diags.error(SourceLoc{}, "query predicate " + info.name +
+                                   " is a numeric predicate: its atoms are computed from its "
+                                   "definition, not inferred; query the predicates its formulas "
+                                   "derive instead");
+      ok = false;
     } else if (cw[p] != 0 && is_query[p] != 0) {
       diags.error(SourceLoc{}, "query predicate " + info.name +
                                    " cannot be closed-world (query predicates are open-world)");

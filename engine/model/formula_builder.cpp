@@ -505,8 +505,10 @@ class Converter {
       out.op = Op::True;
       return out;
     }
+    // A copy: term_of may add predicates (an `[expr]` term's function), which can move `info`.
+    const std::vector<TypeId> arg_types = info.arg_types;
     for (std::size_t i = 0; i < f.args.size(); ++i) {
-      out.terms.push_back(term_of(f.args[i], info.arg_types[i]));
+      out.terms.push_back(term_of(f.args[i], arg_types[i]));
     }
     if (f.star) pending_.star_paths.push_back(path_);
     return out;

@@ -54,6 +54,9 @@ struct PredicateInfo {
   /// pracmln `#fuzzy`: the atoms have truth degrees in [0, 1], given by the evidence; formulas
   /// with such atoms are expanded over them (see builder.hpp, docs/dialects.md).
   bool fuzzy = false;
+  /// RockIt numeric predicate `p(x, y) := [expr]`: its atoms are computed from the expression
+  /// (closed-world evidence); it cannot be a query predicate.
+  bool computed = false;
   SourceLoc decl;
   [[nodiscard]] std::size_t arity() const { return arg_types.size(); }
   [[nodiscard]] bool has_mutex() const {

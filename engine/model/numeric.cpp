@@ -258,6 +258,7 @@ void add_numeric_predicate(BuildContext& ctx, const ast::PredicateDecl& decl) {
   // RockIt: a numeric predicate is observed (its truth comes from the expression), and its
   // arguments are of the type `int_`.
   info.closed_world_decl = true;
+  info.computed = true;
   info.decl = decl.loc;
   const TypeId t = ctx.type_for("int_", decl.loc);
   info.arg_types.assign(decl.args.size(), t);
