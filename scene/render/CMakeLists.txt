@@ -48,6 +48,10 @@ set_target_properties(ksmc-scene-draw PROPERTIES
   # Beside ksmc-scene in the build tree, where it looks for the module.
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/cli)
 target_link_libraries(ksmc-scene-draw
-  PRIVATE Eigen3::Eigen opencv_core opencv_imgproc PkgConfig::STB PkgConfig::GVC fmt::fmt
-          -Wl,--no-undefined)
+  PRIVATE Eigen3::Eigen opencv_core opencv_imgproc PkgConfig::STB PkgConfig::GVC fmt::fmt)
+if(NOT KSMC_SANITIZE AND NOT KSMC_BUILD_FUZZ)
+  # Everything the module calls is in it or in its libraries (sanitizer runtimes live in the
+  # executable instead).
+  target_link_options(ksmc-scene-draw PRIVATE -Wl,--no-undefined)
+endif()
 install(TARGETS ksmc-scene-draw LIBRARY DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/ksmc)
