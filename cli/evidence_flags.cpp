@@ -52,6 +52,31 @@ std::string describe_evidence_options(const scene::EvidenceOptions& o) {
       higher_rule_name(o.higher_rule), o.higher_margin_m * 1000);
 }
 
+std::string apply_analysis_choices(const AnalysisChoices& c, std::uint64_t samples,
+                                   scene::AnalyzeOptions& o) {
+  if (c.moves == "object")
+    o.ddmcmc.moves = scene::MoveMode::PerObject;
+  else if (c.moves == "joint")
+    o.ddmcmc.moves = scene::MoveMode::Joint;
+  else
+    return "--moves: expected 'object' or 'joint', got '" + c.moves + "'";
+  auto prior = scene::parse_prior_mode(c.prior);
+  if (!prior) return "--prior: expected 'mean', 'sum' or 'max', got '" + c.prior + "'";
+  o.prior.mode = *prior;
+  auto model = scene::parse_likelihood_model(c.likelihood);
+  if (!model) return "--likelihood: expected 'gaussian' or 'robust', got '" + c.likelihood + "'";
+  o.likelihood.model = *model;
+  auto method = scene::parse_query_method(c.method);
+  if (!method) return "--method: expected auto, exact, mcsat or gibbs, got '" + c.method + "'";
+  o.marginals.method = *method;
+  o.ddmcmc.pnp_candidate = !c.no_pnp;
+  if (samples > 0) {
+    o.marginals.mcsat.sampler.samples = samples;
+    o.marginals.gibbs.sampler.samples = samples;
+  }
+  return {};
+}
+
 void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
   cmd.add_option("--noise-scale", o.ddmcmc.noise_scale, "Factor on every object's proposal_sigma")
       ->capture_default_str();

@@ -2,6 +2,7 @@
 /// The command-line flags of scene::EvidenceOptions, registered in one place for every scene
 /// subcommand that computes evidence (`scene evidence`, `scene analyze`).
 
+#include <cstdint>
 #include <string>
 
 #include "scene/analysis/analyze.hpp"
@@ -24,6 +25,22 @@ void add_evidence_flags(CLI::App& cmd, scene::EvidenceOptions& options);
 /// --evidence-uncertainty, --intersect-uncertainty, --candidate-weights (other defaults those of
 /// AnalyzeOptions).
 void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& options);
+
+/// The analysis choices `scene analyze` and `scene eval` take as text (checked by
+/// apply_analysis_choices, not by CLI11).
+struct AnalysisChoices {
+  std::string moves = "object";
+  std::string method = "auto";
+  std::string prior = "mean";
+  std::string likelihood = "gaussian";
+  bool no_pnp = false;
+};
+
+/// Applies the choices and `samples` (0 = the method's default) to `options`; returns the first
+/// invalid flag's message, or empty.
+[[nodiscard]] std::string apply_analysis_choices(const AnalysisChoices& choices,
+                                                 std::uint64_t samples,
+                                                 scene::AnalyzeOptions& options);
 
 /// One line describing the options, e.g. for --explain output.
 std::string describe_evidence_options(const scene::EvidenceOptions& options);

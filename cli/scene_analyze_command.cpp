@@ -29,12 +29,8 @@ struct AnalyzeFlags {
   std::string scene_path;
   std::string rules_path;
   scene::AnalyzeOptions options;
-  std::string moves = "object";
-  std::string method = "auto";
-  std::string prior = "mean";
-  std::string likelihood = "gaussian";
+  AnalysisChoices choices;
   std::uint32_t samples = 0;  // 0 = the method's default
-  bool no_pnp = false;
   std::string report_path, graph_path, overlay_path;
   double max_seconds = 0;
   WarningFlags warnings;
@@ -47,26 +43,7 @@ std::string extension(const std::string& path) {
 
 /// Checks flag values that CLI11 cannot; returns an error message or empty.
 std::string check_flags(AnalyzeFlags& f) {
-  if (f.moves == "object")
-    f.options.ddmcmc.moves = scene::MoveMode::PerObject;
-  else if (f.moves == "joint")
-    f.options.ddmcmc.moves = scene::MoveMode::Joint;
-  else
-    return "--moves: expected 'object' or 'joint', got '" + f.moves + "'";
-  auto prior = scene::parse_prior_mode(f.prior);
-  if (!prior) return "--prior: expected 'mean', 'sum' or 'max', got '" + f.prior + "'";
-  f.options.prior.mode = *prior;
-  auto model = scene::parse_likelihood_model(f.likelihood);
-  if (!model) return "--likelihood: expected 'gaussian' or 'robust', got '" + f.likelihood + "'";
-  f.options.likelihood.model = *model;
-  auto method = scene::parse_query_method(f.method);
-  if (!method) return "--method: expected auto, exact, mcsat or gibbs, got '" + f.method + "'";
-  f.options.marginals.method = *method;
-  f.options.ddmcmc.pnp_candidate = !f.no_pnp;
-  if (f.samples > 0) {
-    f.options.marginals.mcsat.sampler.samples = f.samples;
-    f.options.marginals.gibbs.sampler.samples = f.samples;
-  }
+  if (auto e = apply_analysis_choices(f.choices, f.samples, f.options); !e.empty()) return e;
   f.options.marginals.mcsat.sampler.seed = f.options.ddmcmc.seed;
   f.options.marginals.gibbs.sampler.seed = f.options.ddmcmc.seed;
   f.options.marginals.mcsat.sampler.cancel = interrupt_flag();
@@ -262,21 +239,21 @@ void add_scene_analyze_command(CLI::App& scene, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--seed", o.ddmcmc.seed, "Seed of the chain and of the samplers")
       ->capture_default_str();
-  cmd->add_option("--moves", flags->moves, "object (one object per iteration) or joint")
+  cmd->add_option("--moves", flags->choices.moves, "object (one object per iteration) or joint")
       ->capture_default_str();
-  cmd->add_flag("--no-pnp", flags->no_pnp,
+  cmd->add_flag("--no-pnp", flags->choices.no_pnp,
                 "Gaussian noise candidates only (no PnP fit, Laplace or snap candidates)");
-  cmd->add_option("--method", flags->method,
+  cmd->add_option("--method", flags->choices.method,
                   "Final marginals: auto (exact when small, else mcsat), exact, mcsat, gibbs")
       ->capture_default_str();
-  cmd->add_option("--prior", flags->prior,
+  cmd->add_option("--prior", flags->choices.prior,
                   "Prior of a scene graph: mean (log sum over the completions of the query atoms "
                   "minus log of their number under the hard rules), sum (log sum over the "
                   "completions) or max (score of its most probable world); "
                   "docs/scene-analysis.md")
       ->capture_default_str();
   cmd->add_option("--samples", flags->samples, "Samples for mcsat/gibbs (default 20000)");
-  cmd->add_option("--likelihood", flags->likelihood,
+  cmd->add_option("--likelihood", flags->choices.likelihood,
                   "gaussian (the paper's sensor model) or robust (Gaussian-uniform mixture per "
                   "observation, for outlier matches)")
       ->capture_default_str();

@@ -30,11 +30,9 @@ namespace fs = std::filesystem;
 constexpr const char* kCommand = "ksmc scene eval";
 
 struct EvalFlags {
-  std::string dir, rules_path, format = "text", output_path, sweep, plot_path, poses = "best",
-                               prior = "mean", likelihood = "gaussian", moves = "object",
-                               method = "auto";
+  std::string dir, rules_path, format = "text", output_path, sweep, plot_path, poses = "best";
+  AnalysisChoices choices;
   std::uint64_t samples = 0;
-  bool no_pnp = false;
   scene::EvalOptions options;
   WarningFlags warnings;
 };
@@ -256,10 +254,6 @@ int run_eval(EvalFlags& f) {
   if (!f.plot_path.empty() && fs::path(f.plot_path).extension() != ".png")
     return fail("--plot " + f.plot_path + ": the file must end in .png");
   if (!f.plot_path.empty() && f.sweep.empty()) return fail("--plot needs --sweep");
-  f.options.analyze.ddmcmc.pnp_candidate = !f.no_pnp;
-  auto prior = scene::parse_prior_mode(f.prior);
-  if (!prior) return fail("--prior: expected 'mean', 'sum' or 'max', got '" + f.prior + "'");
-  f.options.analyze.prior.mode = *prior;
   if (f.poses == "best")
     f.options.poses = scene::EvalPoses::Best;
   else if (f.poses == "measured")
@@ -268,24 +262,8 @@ int run_eval(EvalFlags& f) {
     f.options.poses = scene::EvalPoses::True;
   else
     return fail("--poses: expected best, measured or true, got '" + f.poses + "'");
-  if (auto m = scene::parse_likelihood_model(f.likelihood))
-    f.options.analyze.likelihood.model = *m;
-  else
-    return fail("--likelihood: expected 'gaussian' or 'robust', got '" + f.likelihood + "'");
-  if (f.moves == "object")
-    f.options.analyze.ddmcmc.moves = scene::MoveMode::PerObject;
-  else if (f.moves == "joint")
-    f.options.analyze.ddmcmc.moves = scene::MoveMode::Joint;
-  else
-    return fail("--moves: expected 'object' or 'joint', got '" + f.moves + "'");
-  if (auto m = scene::parse_query_method(f.method))
-    f.options.analyze.marginals.method = *m;
-  else
-    return fail("--method: expected auto, exact, mcsat or gibbs, got '" + f.method + "'");
-  if (f.samples > 0) {
-    f.options.analyze.marginals.mcsat.sampler.samples = f.samples;
-    f.options.analyze.marginals.gibbs.sampler.samples = f.samples;
-  }
+  if (auto e = apply_analysis_choices(f.choices, f.samples, f.options.analyze); !e.empty())
+    return fail(e);
   if (auto e = f.options.validate(); !e.empty()) return fail("invalid option: " + e);
   if (auto e = check_output_path(f.output_path, "-o"); !e.empty()) return fail(e);
   if (auto e = check_output_path(f.plot_path, "--plot"); !e.empty()) return fail(e);
@@ -334,20 +312,21 @@ void add_scene_eval_command(CLI::App& scene_app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--candidates", o.analyze.ddmcmc.candidates, "Candidates per iteration")
       ->capture_default_str();
-  cmd->add_flag("--no-pnp", flags->no_pnp, "Gaussian noise candidates only");
-  cmd->add_option("--moves", flags->moves, "object or joint, as in scene analyze")
+  cmd->add_flag("--no-pnp", flags->choices.no_pnp, "Gaussian noise candidates only");
+  cmd->add_option("--moves", flags->choices.moves, "object or joint, as in scene analyze")
       ->capture_default_str();
-  cmd->add_option("--method", flags->method,
+  cmd->add_option("--method", flags->choices.method,
                   "Final marginals: auto, exact, mcsat or gibbs, as in scene analyze")
       ->capture_default_str();
   cmd->add_option("--samples", flags->samples, "Samples for mcsat/gibbs (default 20000)");
   add_max_seconds_option(*cmd, o.max_seconds_per_run,
                          "of each run's analysis (as scene analyze's for one scene): the chain "
                          "stops at it with the best state so far");
-  cmd->add_option("--prior", flags->prior,
+  cmd->add_option("--prior", flags->choices.prior,
                   "Prior of a scene graph, as in scene analyze: mean, sum or max")
       ->capture_default_str();
-  cmd->add_option("--likelihood", flags->likelihood, "gaussian or robust, as in scene analyze")
+  cmd->add_option("--likelihood", flags->choices.likelihood,
+                  "gaussian or robust, as in scene analyze")
       ->capture_default_str();
   cmd->add_option("--outlier-fraction", o.analyze.likelihood.outlier_fraction,
                   "Robust likelihood: prior probability that an observation is an outlier")
