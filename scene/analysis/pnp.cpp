@@ -93,18 +93,20 @@ std::optional<Pose> camera_fit(const Scene& scene, std::size_t i, std::size_t c,
   const Eigen::Array2d inv_sigma(1 / cam.sigma_x_px, 1 / cam.sigma_y_px);
   // Whitened residuals of the points in `cols` (every point when empty).
   auto residuals_of = [&](const std::vector<Eigen::Index>& cols) {
-    return [&, cols](const Pose& pose_table) {
-      const Eigen::Index m = cols.empty() ? n : static_cast<Eigen::Index>(cols.size());
-      Eigen::Matrix3Xd model(3, m);
-      Eigen::Matrix2Xd image(2, m);
-      for (Eigen::Index j = 0; j < m; ++j) {
-        const Eigen::Index k = cols.empty() ? j : cols[static_cast<std::size_t>(j)];
-        model.col(j) = pts.model.col(k);
-        image.col(j) = pts.image.col(k);
+    // The points once per fit, not per evaluation.
+    CameraPoints sub = pts;
+    if (!cols.empty()) {
+      sub.model.resize(3, static_cast<Eigen::Index>(cols.size()));
+      sub.image.resize(2, static_cast<Eigen::Index>(cols.size()));
+      for (std::size_t j = 0; j < cols.size(); ++j) {
+        sub.model.col(static_cast<Eigen::Index>(j)) = pts.model.col(cols[j]);
+        sub.image.col(static_cast<Eigen::Index>(j)) = pts.image.col(cols[j]);
       }
-      const Eigen::Matrix2Xd px = project_points(cam, T_camera_table * pose_table, model);
-      Eigen::Matrix2Xd r = ((px - image).array().colwise() * inv_sigma).matrix();
-      return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(r.data(), 2 * m));
+    }
+    return [&, sub = std::move(sub)](const Pose& pose_table) {
+      const Eigen::Matrix2Xd px = project_points(cam, T_camera_table * pose_table, sub.model);
+      Eigen::Matrix2Xd r = ((px - sub.image).array().colwise() * inv_sigma).matrix();
+      return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(r.data(), r.size()));
     };
   };
   double lambda = 1e-3;
