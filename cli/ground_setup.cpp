@@ -55,11 +55,11 @@ std::optional<GroundSetup> prepare_grounding(Loaded&& loaded, const GroundSetupR
   // gathered, so that the two are not held at once (issue 18: peak memory per ground clause).
   std::vector<grammar::ast::DbFile>().swap(loaded.evidence);
   GroundSetup out;
-  std::size_t n_atoms = 0;
-  for (const engine::Database& d : loaded.built.databases) n_atoms += d.atoms.size();
   if (loaded.built.databases.size() == 1) {
     out.world.atoms = std::move(loaded.built.databases.front().atoms);
   } else {
+    std::size_t n_atoms = 0;
+    for (const engine::Database& d : loaded.built.databases) n_atoms += d.atoms.size();
     out.world.atoms.reserve(n_atoms);
     for (engine::Database& d : loaded.built.databases)
       for (auto& a : d.atoms) out.world.atoms.push_back(std::move(a));
