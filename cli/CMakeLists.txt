@@ -33,9 +33,10 @@ add_library(ksmc_cli STATIC
   lsp_command.cpp
 )
 ksmc_target_defaults(ksmc_cli)
+ksmc_unity_build(ksmc_cli)
 add_dependencies(ksmc_cli ksmc_version)
-set_source_files_properties(run_app.cpp PROPERTIES
-                            INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# cli/version.hpp (run_app.cpp).
+target_include_directories(ksmc_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # Eigen and nlohmann/json are header-only (no run-time library): the same compile flags as the
 # scene commands' files, so that one compiled object serves both (ccache).
 target_link_libraries(ksmc_cli PUBLIC ksmc::engine CLI11::CLI11 fmt::fmt
@@ -56,6 +57,7 @@ add_library(ksmc_cli_scene STATIC
   scene_draw.cpp
 )
 ksmc_target_defaults(ksmc_cli_scene)
+ksmc_unity_build(ksmc_cli_scene)
 # Not ksmc::scene: the pictures come from the module (cli/scene_draw.cpp).
 target_link_libraries(ksmc_cli_scene PUBLIC ksmc_cli ksmc::scene_model ksmc::scene_evidence
                       ksmc::scene_analysis ksmc::scene_datasets ksmc::scene_report
@@ -68,8 +70,9 @@ file(RELATIVE_PATH KSMC_LIBEXEC_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
 
 add_executable(ksmc main.cpp scene_dispatch.cpp)
 ksmc_target_defaults(ksmc)
-set_source_files_properties(scene_dispatch.cpp PROPERTIES
-                            COMPILE_DEFINITIONS KSMC_LIBEXEC_FROM_BIN="${KSMC_LIBEXEC_FROM_BIN}")
+ksmc_unity_build(ksmc)
+# scene_dispatch.cpp
+target_compile_definitions(ksmc PRIVATE KSMC_LIBEXEC_FROM_BIN="${KSMC_LIBEXEC_FROM_BIN}")
 target_link_libraries(ksmc PRIVATE ksmc_cli)
 # main.cpp and scene_dispatch.cpp include CLI11 too: the command library's precompiled header.
 target_precompile_headers(ksmc REUSE_FROM ksmc_cli)

@@ -21,7 +21,7 @@ namespace ksmc::cli {
 
 namespace {
 
-constexpr const char* kCommand = "ksmc check";
+constexpr const char* kCheckCommand = "ksmc check";
 
 struct CheckArgs {
   std::string model;
@@ -120,7 +120,7 @@ std::string unreadable(const CheckArgs& args) {
 
 int run_check(const CheckArgs& args) {
   if (std::string bad = unreadable(args); !bad.empty()) {
-    print_error(kCommand, bad);
+    print_error(kCheckCommand, bad);
     return kBadInput;
   }
   grammar::SourceManager sources;
@@ -128,15 +128,15 @@ int run_check(const CheckArgs& args) {
   LoadRequest request;
   request.model_path = args.model;
   request.evidence_paths = args.evidence;
-  request.parse.dialect = resolve_dialect(kCommand, args.dialect, args.model);
+  request.parse.dialect = resolve_dialect(kCheckCommand, args.dialect, args.model);
   request.build.dialect = request.parse.dialect;
   request.build.extend_declared_domains = !args.closed_domains;
   auto loaded = load_model(request, sources, diags);
   if (loaded) engine::evidence_warnings(loaded->mln, loaded->built, {}, diags);
-  print_diagnostics(diags, sources, kCommand);
-  if (interrupt_flag()->load()) return report_interrupted(kCommand, "reading the model");
+  print_diagnostics(diags, sources, kCheckCommand);
+  if (interrupt_flag()->load()) return report_interrupted(kCheckCommand, "reading the model");
   if (!loaded || diags.has_errors()) {
-    if (!diags.has_errors()) print_error(kCommand, "cannot read the input files");
+    if (!diags.has_errors()) print_error(kCheckCommand, "cannot read the input files");
     return kBadInput;
   }
   std::string out;
@@ -147,10 +147,10 @@ int run_check(const CheckArgs& args) {
     if (args.print) out += engine::print_model(loaded->built.model);
     if (args.cnf) out += clauses_text(sources, loaded->built.model);
   } catch (const std::length_error& e) {
-    print_error(kCommand, e.what());
+    print_error(kCheckCommand, e.what());
     return kBadInput;
   }
-  if (interrupt_flag()->load()) return report_interrupted(kCommand, "checking the model");
+  if (interrupt_flag()->load()) return report_interrupted(kCheckCommand, "checking the model");
   if (!args.print && !args.cnf) out = summary(args, *loaded);
   std::cout << out << std::flush;
   return kOk;

@@ -15,7 +15,7 @@ namespace ksmc::cli {
 
 namespace {
 
-constexpr const char* kCommand = "ksmc fmt";
+constexpr const char* kFmtCommand = "ksmc fmt";
 
 struct FmtArgs {
   std::vector<std::string> files;
@@ -26,7 +26,7 @@ struct FmtArgs {
 
 int run_fmt(const FmtArgs& args) {
   if (args.check && args.in_place) {
-    print_error(kCommand, "--check and -i exclude each other");
+    print_error(kFmtCommand, "--check and -i exclude each other");
     return kBadInput;
   }
   format::FormatOptions options;
@@ -37,13 +37,13 @@ int run_fmt(const FmtArgs& args) {
   std::string out;
   for (const std::string& path : args.files) {
     if (std::string bad = unreadable_file(path); !bad.empty()) {
-      print_error(kCommand, bad);
+      print_error(kFmtCommand, bad);
       bad_input = true;
       continue;
     }
     auto text = grammar::detail::read_whole_file(path);
     if (!text) {
-      print_error(kCommand, "cannot read " + path);
+      print_error(kFmtCommand, "cannot read " + path);
       bad_input = true;
       continue;
     }
@@ -52,7 +52,7 @@ int run_fmt(const FmtArgs& args) {
     auto formatted =
         format::format_source(path, *text, format::kind_of_path(path), options, sources, diags);
     if (!formatted) {
-      print_diagnostics(diags, sources, kCommand);
+      print_diagnostics(diags, sources, kFmtCommand);
       bad_input = true;
       continue;
     }
@@ -64,7 +64,7 @@ int run_fmt(const FmtArgs& args) {
     } else if (args.in_place) {
       if (*formatted == *text) continue;
       if (std::string err = write_file_atomically(path, *formatted); !err.empty()) {
-        print_error(kCommand, err);
+        print_error(kFmtCommand, err);
         bad_input = true;
       }
     } else {

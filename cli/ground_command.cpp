@@ -29,7 +29,7 @@ struct GroundArgs {
   WarningFlags warnings;
 };
 
-constexpr const char* kCommand = "ksmc ground";
+constexpr const char* kGroundCommand = "ksmc ground";
 
 double peak_mb() {
   struct rusage ru {};
@@ -79,7 +79,7 @@ int run_ground(const GroundArgs& args) {
   const TimeBound bound(args.max_seconds);
   grammar::SourceManager sources;
   grammar::Diagnostics diags(args.warnings.options());
-  PreparedGrounding prepared = load_and_prepare(kCommand, args.in, bound, sources, diags);
+  PreparedGrounding prepared = load_and_prepare(kGroundCommand, args.in, bound, sources, diags);
   if (!prepared.setup) return prepared.exit_code;
   auto& setup = prepared.setup;
   const double t_parse = prepared.parse_seconds;
@@ -90,10 +90,10 @@ int run_ground(const GroundArgs& args) {
   try {
     net = engine::ground(model, setup->world, setup->query, setup->options, diags);
   } catch (const engine::GroundingStopped& stop) {
-    print_diagnostics(diags, sources, kCommand);
-    return report_grounding_stopped(kCommand, stop, sources, args.max_seconds);
+    print_diagnostics(diags, sources, kGroundCommand);
+    return report_grounding_stopped(kGroundCommand, stop, sources, args.max_seconds);
   }
-  print_diagnostics(diags, sources, kCommand);
+  print_diagnostics(diags, sources, kGroundCommand);
   if (!net || diags.has_errors()) return kBadInput;
 
   std::string dumped;
@@ -101,7 +101,7 @@ int run_ground(const GroundArgs& args) {
     if (args.dump == "text") dumped = engine::dump_text(model, *net);
     if (args.dump == "wcnf") dumped = engine::dump_wcnf(model, *net);
   } catch (const engine::DumpError& e) {
-    print_error(kCommand, e.what());
+    print_error(kGroundCommand, e.what());
     return kBadInput;
   }
   const std::string stats = stats_text(sources, model, *net, t_parse, t_build);
@@ -110,8 +110,8 @@ int run_ground(const GroundArgs& args) {
   } else if (args.stats) {
     (args.output.empty() ? std::cerr : std::cout) << stats << std::flush;
   }
-  if (interrupt_flag()->load()) return report_interrupted(kCommand, "grounding");
-  return write_output(kCommand, args.output, dumped);
+  if (interrupt_flag()->load()) return report_interrupted(kGroundCommand, "grounding");
+  return write_output(kGroundCommand, args.output, dumped);
 }
 
 }  // namespace

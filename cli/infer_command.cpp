@@ -31,7 +31,7 @@
 namespace ksmc::cli {
 namespace {
 
-constexpr const char* kCommand = "ksmc infer";
+constexpr const char* kInferCommand = "ksmc infer";
 
 struct InferArgs {
   GroundingFlags in;
@@ -167,12 +167,12 @@ void warn_if_stuck(const engine::InferenceResult& r, const std::string& method) 
     std::cerr << fmt::format(
         "{}: warning: the chains disagree on {} atom(s) (R-hat up to {:.3f} >= {:g}): the "
         "sampler is stuck and these marginals are unreliable; {}\n",
-        kCommand, disagree, r.rhat, r.criterion_rhat, advice);
+        kInferCommand, disagree, r.rhat, r.criterion_rhat, advice);
   } else {
     std::cerr << fmt::format(
         "{}: warning: {} atom(s) have an effective sample size below {:g} (smallest {:.1f}): "
         "the sampler barely moves and these marginals are unreliable; {}\n",
-        kCommand, slow, r.criterion_ess / 4, r.min_ess, advice);
+        kInferCommand, slow, r.criterion_ess / 4, r.min_ess, advice);
   }
 }
 
@@ -181,24 +181,25 @@ int run_infer(const InferArgs& args) {
   grammar::SourceManager sources;
   grammar::Diagnostics diags(args.warnings.options());
   const auto fail = [&] {
-    print_diagnostics(diags, sources, kCommand);
+    print_diagnostics(diags, sources, kInferCommand);
     return kBadInput;
   };
-  PreparedGrounding prepared = load_and_prepare(kCommand, args.in, bound, sources, diags);
+  PreparedGrounding prepared = load_and_prepare(kInferCommand, args.in, bound, sources, diags);
   if (!prepared.setup) return prepared.exit_code;
   auto& setup = prepared.setup;
   if (args.map_exact && args.method != "map") {
-    print_error(kCommand, "--exact needs --method map (for exact marginals use --method exact)");
+    print_error(kInferCommand,
+                "--exact needs --method map (for exact marginals use --method exact)");
     return kBadInput;
   }
   if (setup->query_items == 0) {
-    print_error(kCommand, "no query: give -q PREDICATES/ATOMS or --query-file FILE");
+    print_error(kInferCommand, "no query: give -q PREDICATES/ATOMS or --query-file FILE");
     return kBadInput;
   }
   if (!setup->model.probability_constraints.empty()) {
     // ProbCog/pracmln `P(F) = p`: fit the constrained weights on the prior first.
     if (args.in.weight_split == "clauses") {
-      print_error(kCommand,
+      print_error(kInferCommand,
                   "probability constraints with --weight-split clauses are not "
                   "supported yet");
       return kBadInput;
@@ -207,13 +208,13 @@ int run_infer(const InferArgs& args) {
     fit_options.mcsat.sampler.seed = args.sampler.seed;
     auto fit = engine::fit_probability_constraints(setup->model, fit_options, diags);
     if (!fit) {
-      print_diagnostics(diags, sources, kCommand);
+      print_diagnostics(diags, sources, kInferCommand);
       return kBadInput;
     }
     std::cerr << fmt::format(
         "{}: note: {} probability constraint{} fitted ({}, {} weight update{}, max |P - p| = "
         "{:.6f}{})\n",
-        kCommand, setup->model.probability_constraints.size(),
+        kInferCommand, setup->model.probability_constraints.size(),
         setup->model.probability_constraints.size() == 1 ? "" : "s",
         fit->sampled ? "MC-SAT" : "exact", fit->updates, fit->updates == 1 ? "" : "s",
         fit->max_deviation, fit->converged ? "" : ", not converged");
@@ -225,10 +226,10 @@ int run_infer(const InferArgs& args) {
   try {
     net = engine::ground(model, setup->world, setup->query, setup->options, diags);
   } catch (const engine::GroundingStopped& stop) {
-    print_diagnostics(diags, sources, kCommand);
-    return report_grounding_stopped(kCommand, stop, sources, args.sampler.max_seconds);
+    print_diagnostics(diags, sources, kInferCommand);
+    return report_grounding_stopped(kInferCommand, stop, sources, args.sampler.max_seconds);
   }
-  print_diagnostics(diags, sources, kCommand);
+  print_diagnostics(diags, sources, kInferCommand);
   if (!net || diags.has_errors()) return kBadInput;
   RunInfo info;
   info.atoms = net->num_atoms();
@@ -249,7 +250,7 @@ int run_infer(const InferArgs& args) {
     return natural_less(x.name, y.name);
   });
   if (reported.empty()) {
-    print_note(kCommand,
+    print_note(kInferCommand,
                "the query matches no unknown atom (its atoms are all evidence, or a type of its "
                "arguments has no constants): nothing to report");
   }
@@ -289,7 +290,7 @@ int run_infer(const InferArgs& args) {
         verdict_line += r.optimal ? " (optimal: the integer program was solved exactly)"
                                   : " (NOT proved optimal)";
       }
-      if (r.stopped_early) print_note(kCommand, r.message);
+      if (r.stopped_early) print_note(kInferCommand, r.message);
     } else {
       engine::InferenceResult r;
       engine::SamplerOptions so = args.sampler;
@@ -313,7 +314,7 @@ int run_infer(const InferArgs& args) {
       }
       progress.clear();
       if (std::string bad = bad_marginal(reported, r.marginals); !bad.empty()) {
-        print_error(kCommand, bad);
+        print_error(kInferCommand, bad);
         return kBadInput;
       }
       text = format_marginals(reported, r, args.format, args.precision, info);
@@ -321,16 +322,16 @@ int run_infer(const InferArgs& args) {
         // First signal: the marginals so far are written, marked not converged.
         r.converged = false;
         text = format_marginals(reported, r, args.format, args.precision, info);
-        if (int code = write_output(kCommand, args.output, text); code != kOk) return code;
+        if (int code = write_output(kInferCommand, args.output, text); code != kOk) return code;
         std::cerr << fmt::format(
             "ksmc infer: interrupted after {} samples ({:.2f} s); the marginals so far are "
             "written, NOT converged\n",
             r.samples, r.seconds);
-        print_note(kCommand, format_verdict(reported, r));
+        print_note(kInferCommand, format_verdict(reported, r));
         return kInterrupted;
       }
       if (r.stopped_early || r.message.find("criteria") != std::string::npos) {
-        print_note(kCommand, r.message);
+        print_note(kInferCommand, r.message);
       }
       warn_if_stuck(r, args.method);
       if (std::string verdict = format_verdict(reported, r); !verdict.empty()) {
@@ -347,12 +348,12 @@ int run_infer(const InferArgs& args) {
       std::cerr << "ksmc infer: interrupted before the first sample; nothing written\n";
       return kInterrupted;
     }
-    print_error(kCommand, e.what());
+    print_error(kInferCommand, e.what());
     return kBadInput;
   }
-  if (cancel->load()) return report_interrupted(kCommand, "inference");
-  const int code = write_output(kCommand, args.output, text);
-  if (code == kOk && !verdict_line.empty()) print_note(kCommand, verdict_line);
+  if (cancel->load()) return report_interrupted(kInferCommand, "inference");
+  const int code = write_output(kInferCommand, args.output, text);
+  if (code == kOk && !verdict_line.empty()) print_note(kInferCommand, verdict_line);
   return code;
 }
 

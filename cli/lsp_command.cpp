@@ -12,7 +12,7 @@ namespace ksmc::cli {
 
 namespace {
 
-constexpr const char* kCommand = "ksmc lsp";
+constexpr const char* kLspCommand = "ksmc lsp";
 
 int run_lsp() {
   lsp::Server server;
@@ -20,7 +20,7 @@ int run_lsp() {
     lsp::ReadResult r = lsp::read_message(std::cin);
     if (r.status == lsp::ReadResult::Status::EndOfInput) break;
     if (r.status == lsp::ReadResult::Status::Bad) {
-      print_error(kCommand, r.error + "; skipped");
+      print_error(kLspCommand, r.error + "; skipped");
       continue;
     }
     for (const auto& reply : server.handle_text(r.body)) {

@@ -23,7 +23,7 @@
 namespace ksmc::cli {
 namespace {
 
-constexpr const char* kCommand = "ksmc scene analyze";
+constexpr const char* kAnalyzeCommand = "ksmc scene analyze";
 
 struct AnalyzeFlags {
   std::string scene_path;
@@ -140,7 +140,7 @@ int write_outputs(const AnalyzeFlags& f, const scene::Scene& sc, const scene::Sc
     auto err = write_file_atomically(f.report_path,
                                      scene::analysis_report_json(sc, a, f.options, f.rules_path));
     if (!err.empty()) {
-      print_error(kCommand, err);
+      print_error(kAnalyzeCommand, err);
       return kBadInput;
     }
   }
@@ -158,7 +158,7 @@ int write_outputs(const AnalyzeFlags& f, const scene::Scene& sc, const scene::Sc
     if (!f.overlay_path.empty())
       load_draw_module().write_overlay(sc, a.chain.best.poses, a.graph, f.overlay_path);
   } catch (const scene::RenderError& e) {
-    print_error(kCommand, e.what());
+    print_error(kAnalyzeCommand, e.what());
     return kBadInput;
   }
   return kOk;
@@ -169,25 +169,25 @@ int run_analyze(AnalyzeFlags& f) {
   f.options.ddmcmc.cancel = interrupt_flag();
   f.options.ddmcmc.deadline = bound.deadline();
   if (auto e = check_flags(f); !e.empty()) {
-    print_error(kCommand, e);
+    print_error(kAnalyzeCommand, e);
     return kBadInput;
   }
   scene::Scene sc;
   if (std::string bad = unreadable_file(f.scene_path); !bad.empty()) {
-    print_error(kCommand, bad);
+    print_error(kAnalyzeCommand, bad);
     return kBadInput;
   }
   try {
     sc = scene::load_scene(f.scene_path);
   } catch (const scene::SceneError& e) {
-    print_file_error(kCommand, f.scene_path, e.what());
+    print_file_error(kAnalyzeCommand, f.scene_path, e.what());
     return kBadInput;
   }
-  for (const std::string& w : sc.warnings) print_warning(kCommand, f.scene_path + ": " + w);
+  for (const std::string& w : sc.warnings) print_warning(kAnalyzeCommand, f.scene_path + ": " + w);
   grammar::SourceManager sources;
   grammar::Diagnostics diags(f.warnings.options());
   auto model = scene::load_scene_rules(f.rules_path, sc, sources, diags);
-  print_diagnostics(diags, sources, kCommand);
+  print_diagnostics(diags, sources, kAnalyzeCommand);
   if (!model || diags.has_errors()) return kBadInput;
 
   scene::SceneAnalysis a;
@@ -197,20 +197,20 @@ int run_analyze(AnalyzeFlags& f) {
     std::cerr << f.scene_path << ": error: " << e.what() << "\n";
     return kBadInput;
   } catch (const scene::PriorError& e) {
-    print_error(kCommand, e.what());
+    print_error(kAnalyzeCommand, e.what());
     return kBadInput;
   } catch (const engine::InferenceError& e) {
-    if (interrupt_flag()->load()) return report_interrupted(kCommand, "the DDMCMC chain");
-    print_error(kCommand, std::string("inference failed: ") + e.what());
+    if (interrupt_flag()->load()) return report_interrupted(kAnalyzeCommand, "the DDMCMC chain");
+    print_error(kAnalyzeCommand, std::string("inference failed: ") + e.what());
     return kBadInput;
   }
   if (a.chain.cancelled || interrupt_flag()->load()) {
-    return report_interrupted(kCommand,
+    return report_interrupted(kAnalyzeCommand,
                               fmt::format("{} of {} DDMCMC iterations", a.chain.steps.size(),
                                           a.chain.planned_iterations));
   }
   if (a.chain.stopped_early) {
-    print_note(kCommand,
+    print_note(kAnalyzeCommand,
                fmt::format("time bound of {} s (--max-seconds) reached after {} of {} DDMCMC "
                            "iterations; the answer is the best state of those",
                            f.max_seconds, a.chain.steps.size(), a.chain.planned_iterations));

@@ -16,7 +16,7 @@
 namespace ksmc::cli {
 namespace {
 
-constexpr const char* kCommand = "ksmc scene evidence";
+constexpr const char* kEvidenceCommand = "ksmc scene evidence";
 
 struct EvidenceArgs {
   std::string scene_path;
@@ -65,18 +65,18 @@ std::string explain_text(const scene::Scene& s, const scene::SceneEvidence& ev,
 
 int run_evidence(const EvidenceArgs& args) {
   if (const std::string bad = args.options.validate(); !bad.empty()) {
-    print_error(kCommand, "invalid evidence option: " + bad);
+    print_error(kEvidenceCommand, "invalid evidence option: " + bad);
     return kBadInput;
   }
   scene::Scene s;
   if (std::string bad = unreadable_file(args.scene_path); !bad.empty()) {
-    print_error(kCommand, bad);
+    print_error(kEvidenceCommand, bad);
     return kBadInput;
   }
   try {
     s = scene::load_scene(args.scene_path);
   } catch (const scene::SceneError& e) {
-    print_file_error(kCommand, args.scene_path, e.what());
+    print_file_error(kEvidenceCommand, args.scene_path, e.what());
     return kBadInput;
   }
   std::vector<std::string> predicates;
@@ -85,7 +85,7 @@ int run_evidence(const EvidenceArgs& args) {
     grammar::SourceManager sources;
     grammar::Diagnostics diags(args.warnings.options());
     auto sm = scene::load_scene_rules(args.rules_path, s, sources, diags);
-    print_diagnostics(diags, sources, kCommand);
+    print_diagnostics(diags, sources, kEvidenceCommand);
     if (!sm) return kBadInput;
     predicates = scene::declared_scene_predicates(*sm);
     type_name = sm->model.type(sm->object_type).name;
@@ -99,9 +99,10 @@ int run_evidence(const EvidenceArgs& args) {
     std::cout << explanation << db << std::flush;
     return kOk;
   }
-  if (interrupt_flag()->load()) return report_interrupted(kCommand, "computing the evidence");
+  if (interrupt_flag()->load())
+    return report_interrupted(kEvidenceCommand, "computing the evidence");
   if (const std::string err = write_file_atomically(args.output_path, db); !err.empty()) {
-    print_error(kCommand, err);
+    print_error(kEvidenceCommand, err);
     return kBadInput;
   }
   std::cout << explanation << std::flush;

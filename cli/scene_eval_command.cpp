@@ -27,7 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kCommand = "ksmc scene eval";
+constexpr const char* kEvalCommand = "ksmc scene eval";
 
 struct EvalFlags {
   std::string dir, rules_path, format = "text", output_path, sweep, plot_path, poses = "best";
@@ -48,13 +48,13 @@ struct Sweep {
 };
 
 int fail(const std::string& message) {
-  print_error(kCommand, message);
+  print_error(kEvalCommand, message);
   return kBadInput;
 }
 
 /// An error about one file: `FILE: error: ...`.
 int fail_file(const std::string& path, const std::string& message) {
-  print_file_error(kCommand, path, path + ": " + message);
+  print_file_error(kEvalCommand, path, path + ": " + message);
   return kBadInput;
 }
 
@@ -126,7 +126,7 @@ bool load_scenes(const std::string& dir, std::vector<LoadedScene>& out) {
     try {
       s.scene = scene::load_scene(f.string());
     } catch (const scene::SceneError& e) {
-      print_file_error(kCommand, f.string(), e.what());
+      print_file_error(kEvalCommand, f.string(), e.what());
       return false;
     }
     if (!s.scene.ground_truth)
@@ -149,7 +149,7 @@ int evaluate_all(const EvalFlags& f, const std::vector<LoadedScene>& scenes,
     grammar::SourceManager sources;
     grammar::Diagnostics diags(f.warnings.options());
     auto model = scene::load_scene_rules(f.rules_path, s.scene, sources, diags);
-    print_diagnostics(diags, sources, kCommand);
+    print_diagnostics(diags, sources, kEvalCommand);
     if (!model || diags.has_errors()) return kBadInput;
     try {
       out.push_back(scene::evaluate_scene(s.name, s.scene, *model, f.options));
@@ -158,7 +158,7 @@ int evaluate_all(const EvalFlags& f, const std::vector<LoadedScene>& scenes,
     }
     if (interrupt_flag()->load())
       return report_interrupted(
-          kCommand, fmt::format("evaluating scene {} of {}", out.size(), scenes.size()));
+          kEvalCommand, fmt::format("evaluating scene {} of {}", out.size(), scenes.size()));
   }
   return kOk;
 }

@@ -19,7 +19,7 @@
 namespace ksmc::cli {
 namespace {
 
-constexpr const char* kCommand = "ksmc scene import-bop";
+constexpr const char* kImportBopCommand = "ksmc scene import-bop";
 
 struct ImportBopArgs {
   std::string scene_dir;
@@ -104,8 +104,9 @@ std::string file_of(const ImportBopArgs& a, const std::string& text) {
 // `FILE:LINE:COL: error: msg`, else `ksmc scene import-bop: error: msg`.
 void print_located(const ImportBopArgs& a, const std::string& text, bool warning) {
   const std::string file = file_of(a, text);
-  if (!warning) return print_file_error(kCommand, file, text);
-  if (file.empty() || text.compare(file.size(), 2, ": ") != 0) return print_warning(kCommand, text);
+  if (!warning) return print_file_error(kImportBopCommand, file, text);
+  if (file.empty() || text.compare(file.size(), 2, ": ") != 0)
+    return print_warning(kImportBopCommand, text);
   std::cerr << file << ": warning: " << text.substr(file.size() + 2) << '\n' << std::flush;
 }
 
@@ -206,7 +207,7 @@ int run_import_results(ImportBopArgs& a) {
   for (const auto& w : warnings) print_located(a, w, true);
   if (a.all_images) {
     if (const std::string err = write_folder(a.output_path, outputs); !err.empty()) {
-      print_error(kCommand, err);
+      print_error(kImportBopCommand, err);
       return kBadInput;
     }
   } else if (a.output_path.empty()) {
@@ -214,7 +215,7 @@ int run_import_results(ImportBopArgs& a) {
     return kOk;
   } else if (const std::string err = write_file_atomically(a.output_path, outputs[0].second);
              !err.empty()) {
-    print_error(kCommand, err);
+    print_error(kImportBopCommand, err);
     return kBadInput;
   }
   for (const auto& s : summaries) std::cout << s << "\n";
@@ -224,14 +225,14 @@ int run_import_results(ImportBopArgs& a) {
 
 int run_import_bop(ImportBopArgs& a) {
   if (const std::string bad = check_args(a); !bad.empty()) {
-    print_error(kCommand, bad);
+    print_error(kImportBopCommand, bad);
     return kBadInput;
   }
   for (const std::string* p :
        {&a.scene_gt, &a.scene_camera, &a.scene_gt_info, &a.models_info, &a.camera, &a.results}) {
     if (p->empty()) continue;
     if (std::string bad = unreadable_file(*p); !bad.empty()) {
-      print_error(kCommand, bad);
+      print_error(kImportBopCommand, bad);
       return kBadInput;
     }
   }
@@ -259,7 +260,7 @@ int run_import_bop(ImportBopArgs& a) {
     return kOk;
   }
   if (const std::string err = write_file_atomically(a.output_path, text); !err.empty()) {
-    print_error(kCommand, err);
+    print_error(kImportBopCommand, err);
     return kBadInput;
   }
   const auto& t = imported.scene.table;

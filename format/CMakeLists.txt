@@ -7,4 +7,5 @@ add_library(ksmc_format
 )
 add_library(ksmc::format ALIAS ksmc_format)
 ksmc_target_defaults(ksmc_format)
+ksmc_unity_build(ksmc_format)
 target_link_libraries(ksmc_format PUBLIC ksmc::grammar)

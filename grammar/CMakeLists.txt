@@ -15,4 +15,5 @@ add_library(ksmc_grammar
 )
 add_library(ksmc::grammar ALIAS ksmc_grammar)
 ksmc_target_defaults(ksmc_grammar)
+ksmc_unity_build(ksmc_grammar)
 target_link_libraries(ksmc_grammar PUBLIC Boost::headers)

@@ -15,13 +15,13 @@ bool is_id_start(char c) {
 }
 bool is_id_char(char c) { return is_id_start(c) || (c >= '0' && c <= '9'); }
 
-const char* skip_space(const char* p, const char* last) {
+const char* skip_blank(const char* p, const char* last) {
   while (p != last && is_skipper_space(*p)) ++p;
   return p;
 }
 
 /// End of the identifier starting at p (p must be an id_start character).
-const char* ident_end(const char* p, const char* last) {
+const char* id_end(const char* p, const char* last) {
   ++p;
   while (p != last) {
     const char c = *p;
@@ -40,35 +40,35 @@ const char* ident_end(const char* p, const char* last) {
 
 bool parse_simple_evidence(const ParseContext& ctx, const char* first, const char* last,
                            ast::EvidenceAtom& out) {
-  const char* p = skip_space(first, last);
+  const char* p = skip_blank(first, last);
   if (p == last) return false;
   const char* start = p;
   out.truth = ast::EvidenceAtom::Truth::True;
   if (*p == '!' || *p == '?') {
     out.truth = *p == '!' ? ast::EvidenceAtom::Truth::False : ast::EvidenceAtom::Truth::Unknown;
-    p = skip_space(p + 1, last);
+    p = skip_blank(p + 1, last);
   }
   if (p == last || !is_id_start(*p)) return false;
-  const char* name_end = ident_end(p, last);
+  const char* name_end = id_end(p, last);
   out.predicate.assign(p, name_end);
-  p = skip_space(name_end, last);
+  p = skip_blank(name_end, last);
   if (p == last || *p != '(') return false;
   out.args.clear();
   for (;;) {
-    p = skip_space(p + 1, last);
+    p = skip_blank(p + 1, last);
     if (p == last || !is_id_start(*p)) return false;
-    const char* end = ident_end(p, last);
+    const char* end = id_end(p, last);
     ast::Term& t = out.args.emplace_back();
     t.kind = ast::Term::Kind::Constant;
     t.name.assign(p, end);
     t.loc = ctx.loc(p);
-    p = skip_space(end, last);
+    p = skip_blank(end, last);
     if (p == last) return false;
     if (*p == ')') break;
     if (*p != ',') return false;
   }
-  p = skip_space(p + 1, last);
-  if (p != last && *p == '.') p = skip_space(p + 1, last);
+  p = skip_blank(p + 1, last);
+  if (p != last && *p == '.') p = skip_blank(p + 1, last);
   if (p != last) return false;
   out.soft = false;
   out.probability = 1.0;

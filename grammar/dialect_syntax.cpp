@@ -16,7 +16,7 @@ using Kind = ast::Formula::Kind;
 
 bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; }
 
-std::size_t ident_end(std::string_view s, std::size_t i, std::size_t e) {
+std::size_t word_end(std::string_view s, std::size_t i, std::size_t e) {
   while (i < e && ident_char(s[i])) ++i;
   return i;
 }
@@ -31,7 +31,7 @@ bool find_cardinality(std::string_view s, StatementRange r, DialectShape& out) {
   std::size_t i = r.begin + 1;
   while (true) {
     i = skip_space(s, i, r.end);
-    std::size_t e = ident_end(s, i, r.end);
+    std::size_t e = word_end(s, i, r.end);
     if (e == i || std::islower(static_cast<unsigned char>(s[i])) == 0) return false;
     out.variables.emplace_back(s.substr(i, e - i));
     i = skip_space(s, e, r.end);
@@ -217,7 +217,7 @@ DialectShape find_dialect_shape(std::string_view s, StatementRange r) {
     return out;
   }
   // `name:` (not `:-`, `:=`) at the start.
-  std::size_t e = ident_end(s, r.begin, r.end);
+  std::size_t e = word_end(s, r.begin, r.end);
   // ProbCog/pracmln `P(F) = p`.
   if (e == r.begin + 1 && s[r.begin] == 'P') {
     std::size_t open = skip_space(s, e, r.end);

@@ -10,5 +10,6 @@ add_library(ksmc_lsp
 )
 add_library(ksmc::lsp ALIAS ksmc_lsp)
 ksmc_target_defaults(ksmc_lsp)
+ksmc_unity_build(ksmc_lsp)
 target_link_libraries(ksmc_lsp PUBLIC ksmc::grammar ksmc_model ksmc::format
                       nlohmann_json::nlohmann_json)

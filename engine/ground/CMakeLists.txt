@@ -10,4 +10,5 @@ add_library(ksmc_ground
   dump.cpp
 )
 ksmc_target_defaults(ksmc_ground)
+ksmc_unity_build(ksmc_ground)
 target_link_libraries(ksmc_ground PUBLIC ksmc_model PRIVATE fmt::fmt)

@@ -20,6 +20,7 @@ add_library(ksmc_infer
   glpk_api.cpp
 )
 ksmc_target_defaults(ksmc_infer)
+ksmc_unity_build(ksmc_infer)
 target_link_libraries(ksmc_infer PUBLIC ksmc_ground Threads::Threads)
 # Exact MAP as an integer program: GLPK (Debian libglpk-dev).
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)

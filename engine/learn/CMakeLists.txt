@@ -13,5 +13,6 @@ add_library(ksmc_learn
   probability_fit.cpp
 )
 ksmc_target_defaults(ksmc_learn)
+ksmc_unity_build(ksmc_learn)
 target_include_directories(ksmc_learn SYSTEM PRIVATE ${LBFGSPP_INCLUDE_DIR})
 target_link_libraries(ksmc_learn PUBLIC ksmc_infer ksmc_ground ksmc_model PRIVATE Eigen3::Eigen fmt::fmt)

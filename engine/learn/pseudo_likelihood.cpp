@@ -14,16 +14,16 @@ namespace ksmc::engine::learn_detail {
 
 namespace {
 
-struct Variable {
+struct PllVariable {
   std::vector<std::uint32_t> atoms;               ///< the atoms whose values it sets
   std::vector<std::vector<std::uint8_t>> values;  ///< alternatives (not the world's value)
 };
 
 // The variables of world g: blocks as one variable (blocked) or single atoms.
-std::vector<Variable> make_variables(const GroundWorld& g, bool blocked,
-                                     const std::vector<std::uint8_t>& var_pred) {
+std::vector<PllVariable> make_variables(const GroundWorld& g, bool blocked,
+                                        const std::vector<std::uint8_t>& var_pred) {
   const GroundNetwork& net = g.net;
-  std::vector<Variable> vars;
+  std::vector<PllVariable> vars;
   std::vector<std::uint8_t> done(net.num_blocks(), 0);
   for (std::size_t a = 0; a < net.num_atoms(); ++a) {
     const AtomId id = make_id<AtomId>(a);
@@ -49,7 +49,7 @@ std::vector<Variable> make_variables(const GroundWorld& g, bool blocked,
     }
     if (done[b] != 0) continue;
     done[b] = 1;
-    Variable v;
+    PllVariable v;
     for (AtomId x : atoms) v.atoms.push_back(index(x));
     const std::size_t n = atoms.size();
     for (std::size_t k = 0; k <= n; ++k) {  // k = n: no atom true (at-most-one only)
@@ -79,14 +79,14 @@ void PllTerms::add_world(const GroundWorld& g, LearnMethod method,
   if (method == LearnMethod::Dpll) {
     for (PredId p : query) var_pred[index(p)] = 1;
   }
-  const std::vector<Variable> vars = make_variables(g, method != LearnMethod::Pll, var_pred);
+  const std::vector<PllVariable> vars = make_variables(g, method != LearnMethod::Pll, var_pred);
 
   std::vector<std::uint8_t> state = g.truth;
   std::vector<std::uint32_t> feats;
   std::vector<std::uint8_t> base_sat;
   std::vector<double> delta;  // by formula, sparse use through `touched`
   std::vector<std::uint32_t> touched;
-  for (const Variable& v : vars) {
+  for (const PllVariable& v : vars) {
     feats.clear();
     for (std::uint32_t a : v.atoms) {
       for (std::uint32_t c : net.atom_clauses(make_id<AtomId>(a))) {

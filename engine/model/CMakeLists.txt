@@ -13,4 +13,5 @@ add_library(ksmc_model
   evidence_warnings.cpp
 )
 ksmc_target_defaults(ksmc_model)
+ksmc_unity_build(ksmc_model)
 target_link_libraries(ksmc_model PUBLIC ksmc::grammar PRIVATE fmt::fmt)

@@ -16,6 +16,7 @@ add_library(ksmc_scene_analysis
 )
 add_library(ksmc::scene_analysis ALIAS ksmc_scene_analysis)
 ksmc_target_defaults(ksmc_scene_analysis)
+ksmc_unity_build(ksmc_scene_analysis)
 target_link_libraries(ksmc_scene_analysis
   PUBLIC ksmc::scene_evidence
   PRIVATE fmt::fmt)

@@ -14,6 +14,7 @@ add_library(ksmc_scene_datasets
 )
 add_library(ksmc::scene_datasets ALIAS ksmc_scene_datasets)
 ksmc_target_defaults(ksmc_scene_datasets)
+ksmc_unity_build(ksmc_scene_datasets)
 target_link_libraries(ksmc_scene_datasets
   PUBLIC ksmc::scene_analysis
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt)

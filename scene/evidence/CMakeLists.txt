@@ -7,6 +7,7 @@ add_library(ksmc_scene_evidence
 )
 add_library(ksmc::scene_evidence ALIAS ksmc_scene_evidence)
 ksmc_target_defaults(ksmc_scene_evidence)
+ksmc_unity_build(ksmc_scene_evidence)
 target_link_libraries(ksmc_scene_evidence
   PUBLIC ksmc::scene_model ksmc::engine
   PRIVATE fcl fmt::fmt)

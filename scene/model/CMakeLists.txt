@@ -8,6 +8,7 @@ add_library(ksmc_scene_model
 )
 add_library(ksmc::scene_model ALIAS ksmc_scene_model)
 ksmc_target_defaults(ksmc_scene_model)
+ksmc_unity_build(ksmc_scene_model)
 target_link_libraries(ksmc_scene_model
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt)

@@ -10,6 +10,7 @@ add_library(ksmc_scene_report STATIC
 )
 add_library(ksmc::scene_report ALIAS ksmc_scene_report)
 ksmc_target_defaults(ksmc_scene_report)
+ksmc_unity_build(ksmc_scene_report)
 target_link_libraries(ksmc_scene_report
   PUBLIC ksmc::scene_analysis
   PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
@@ -23,6 +24,7 @@ add_library(ksmc_scene_draw_objects OBJECT
   png.cpp
 )
 ksmc_target_defaults(ksmc_scene_draw_objects)
+ksmc_unity_build(ksmc_scene_draw_objects)
 set_target_properties(ksmc_scene_draw_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(ksmc_scene_draw_objects
