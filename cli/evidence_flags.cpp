@@ -42,6 +42,10 @@ void add_evidence_flags(CLI::App& cmd, scene::EvidenceOptions& options) {
          "b's centre)")
       ->check(CLI::IsMember({"centre-above-top", "centre"}))
       ->default_str(higher_rule_name(defaults.higher_rule));
+  cmd.add_option("--higher-overlap", options.higher_overlap_m,
+                 "higher(a,b) also needs the boxes' footprints on the table to overlap by more "
+                 "than this (metres); negative: off (the paper's higher)")
+      ->default_val(options.higher_overlap_m);  // scene analyze/eval set theirs before
 }
 
 std::string describe_evidence_options(const scene::EvidenceOptions& o) {
@@ -115,6 +119,18 @@ void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
   cmd.add_option("--pose-prior-trans", o.likelihood.pose_prior_trans_m,
                  "Pose prior sigma (translation error of the estimate, per axis), metres")
       ->capture_default_str();
+  cmd.add_option("--pose-prior-broad", o.likelihood.pose_prior_broad_fraction,
+                 "Heavy-tailed pose prior: weight of a broad Gaussian component (sigmas times "
+                 "--pose-prior-broad-scale) mixed into the pose prior; 0: a Gaussian")
+      ->check(CLI::Range(0.0, 0.99))
+      ->capture_default_str();
+  cmd.add_option("--pose-prior-broad-scale", o.likelihood.pose_prior_broad_scale,
+                 "The broad component's sigmas over the pose prior's")
+      ->check(CLI::Range(1.0, 100.0))
+      ->capture_default_str();
+  // The command line's default is measured (docs/scene-eval.md, "Footprints and soft
+  // evidence"); `scene evidence` and the library keep the paper's higher (-1, off).
+  o.prior.evidence.higher_overlap_m = 0.01;
   // The command line's default is measured (docs/scene-eval.md, "Evidence under pose
   // uncertainty"); the library's EvidenceOptions default stays the paper's fixed tolerances.
   o.prior.evidence.uncertainty_k = 2.5;
@@ -129,6 +145,31 @@ void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
                  "The K of --evidence-uncertainty for the intersect tolerance alone (default: "
                  "the same K)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--soft-evidence", o.soft.samples,
+                 "Soft evidence: decide contact and intersection over this many pose draws from "
+                 "each object's Laplace posterior around the best state (query marginals and "
+                 "support edges averaged over the draws' scene graphs, fixed tolerances); 0: the "
+                 "best state's evidence alone")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  cmd.add_option_function<std::string>(
+         "--soft-weights",
+         [&o](const std::string& name) { o.soft.weights = *scene::parse_soft_weights(name); },
+         "Weight of a soft-evidence draw: frequency (each draw once) or prior (times the MLN "
+         "prior of its scene graph)")
+      ->check(CLI::IsMember({"frequency", "prior"}))
+      ->default_str(scene::soft_weights_name(o.soft.weights));
+  cmd.add_option_function<std::string>(
+         "--soft-tolerances",
+         [&o](const std::string& name) { o.soft.scaled_tolerances = name == "scaled"; },
+         "Tolerances of each soft-evidence draw: fixed (--contact-distance, --intersect-depth) "
+         "or scaled (those of --evidence-uncertainty)")
+      ->check(CLI::IsMember({"fixed", "scaled"}))
+      ->default_str(o.soft.scaled_tolerances ? "scaled" : "fixed");
+  cmd.add_option("--soft-scale", o.soft.scale,
+                 "Factor on the standard deviations of the soft-evidence draws")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd.add_option_function<std::string>(
          "--candidate-weights",

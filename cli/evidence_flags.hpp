@@ -15,15 +15,18 @@ class App;
 namespace ksmc::cli {
 
 /// Adds --contact-distance, --intersect-depth (metres), --vertical-angle (degrees),
-/// --higher-margin (metres) and --higher (centre-above-top | centre), writing into `options`
-/// (which must outlive parsing). Defaults are those of EvidenceOptions.
+/// --higher-margin (metres), --higher (centre-above-top | centre) and --higher-overlap (metres),
+/// writing into `options` (which must outlive parsing). Defaults are those of EvidenceOptions,
+/// but --higher-overlap's is the value `options` holds (add_analysis_flags sets 0.01 first).
 void add_evidence_flags(CLI::App& cmd, scene::EvidenceOptions& options);
 
 /// The numeric analysis options shared by `scene analyze` and `scene eval`: --noise-scale,
 /// --min-sweeps, --stall-sweeps, --prior-exact-atoms, --prior-elimination-entries,
 /// --pose-prior (default all, the library's unobserved), --pose-prior-rot, --pose-prior-trans,
-/// --evidence-uncertainty, --intersect-uncertainty, --candidate-weights (other defaults those of
-/// AnalyzeOptions).
+/// --evidence-uncertainty, --intersect-uncertainty, --candidate-weights,
+/// --pose-prior-broad[-scale],
+/// --soft-evidence, --soft-weights, --soft-tolerances, --soft-scale (other defaults those of
+/// AnalyzeOptions); sets the evidence's higher_overlap_m to 0.01 (call before add_evidence_flags).
 void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& options);
 
 /// The analysis choices `scene analyze` and `scene eval` take as text (checked by

@@ -12,6 +12,7 @@ add_library(ksmc_scene_analysis
   ddmcmc_moves.cpp
   marginals.cpp
   scene_graph.cpp
+  soft_evidence.cpp
   analyze.cpp
 )
 add_library(ksmc::scene_analysis ALIAS ksmc_scene_analysis)

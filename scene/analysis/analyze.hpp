@@ -9,6 +9,7 @@
 #include "scene/analysis/marginals.hpp"
 #include "scene/analysis/prior.hpp"
 #include "scene/analysis/scene_graph.hpp"
+#include "scene/analysis/soft_evidence.hpp"
 #include "scene/evidence/rules.hpp"
 
 namespace ksmc::scene {
@@ -18,6 +19,9 @@ struct AnalyzeOptions {
   LikelihoodOptions likelihood;
   MlnPriorOptions prior;  ///< also holds the evidence tolerances
   MarginalOptions marginals;
+  /// Soft evidence (soft_evidence.hpp): when samples > 0, the marginals and the graph are the
+  /// average over pose draws around the best state instead of the best state's evidence alone.
+  SoftEvidenceOptions soft;
   /// Returns the name of the first invalid field with a reason (prefixed by the struct), or empty.
   [[nodiscard]] std::string validate() const;
 };
@@ -28,7 +32,8 @@ struct SceneAnalysis {
   SceneGraph graph;                  ///< of chain.best
   SceneMarginals initial_marginals;  ///< of the measured poses (for comparison)
   PriorStats prior_stats;
-  double seconds = 0;  ///< everything
+  std::optional<SoftSceneResult> soft;  ///< when AnalyzeOptions::soft.samples > 0
+  double seconds = 0;                   ///< everything
 };
 
 /// Runs the analysis. Throws std::invalid_argument (options, camera), PriorError,

@@ -62,6 +62,10 @@ std::string LikelihoodOptions::validate() const {
     return "pose_prior_rot_rad: must be a positive number";
   if (!(pose_prior_trans_m > 0) || !std::isfinite(pose_prior_trans_m))
     return "pose_prior_trans_m: must be a positive number";
+  if (!(pose_prior_broad_fraction >= 0 && pose_prior_broad_fraction < 1))
+    return "pose_prior_broad_fraction: must be in [0, 1)";
+  if (!(pose_prior_broad_scale >= 1) || !std::isfinite(pose_prior_broad_scale))
+    return "pose_prior_broad_scale: must be a finite number >= 1";
   if (!(outlier_fraction > 0 && outlier_fraction < 1)) return "outlier_fraction: must be in (0, 1)";
   if (!(depth_outlier_range_m > 0) || !std::isfinite(depth_outlier_range_m))
     return "depth_outlier_range_m: must be a positive number";
@@ -95,6 +99,11 @@ Likelihood::Likelihood(const Scene& scene, const LikelihoodOptions& options)
   const double sr = options.pose_prior_rot_rad, st = options.pose_prior_trans_m;
   log_norm_pose_ = -3 * std::log(sr * std::sqrt(2 * std::numbers::pi)) -
                    3 * std::log(st * std::sqrt(2 * std::numbers::pi));
+  if (options.pose_prior_broad_fraction > 0) {
+    log_narrow_ = std::log1p(-options.pose_prior_broad_fraction);
+    log_broad_ =
+        std::log(options.pose_prior_broad_fraction) - 6 * std::log(options.pose_prior_broad_scale);
+  }
   objects_.reserve(scene.objects.size());
   for (const auto& o : scene.objects) {
     if (!scene.has_camera && !o.keypoints.model.empty())
@@ -153,21 +162,27 @@ Likelihood::Likelihood(const Scene& scene, const LikelihoodOptions& options)
   }
 }
 
+double Likelihood::anchor_term(const Pose& anchor, const Pose& pose_table) const {
+  const double e =
+      pose_exponent(anchor, pose_table, options_.pose_prior_rot_rad, options_.pose_prior_trans_m);
+  if (options_.pose_prior_broad_fraction <= 0) return log_norm_pose_ + e;
+  const double s = options_.pose_prior_broad_scale;
+  return log_norm_pose_ + log_add(log_narrow_ + e, log_broad_ + e / (s * s));
+}
+
 double Likelihood::pose_prior(const ObjectTerm& o, const Pose& pose_table) const {
-  const double sr = options_.pose_prior_rot_rad, st = options_.pose_prior_trans_m;
   double out = -kInf;
   for (const Anchor& a : o.anchors)
-    out = log_add(out, a.log_weight + log_norm_pose_ + pose_exponent(a.pose, pose_table, sr, st));
+    out = log_add(out, a.log_weight + anchor_term(a.pose, pose_table));
   return out;
 }
 
 const Likelihood::Anchor& Likelihood::nearest_anchor(const ObjectTerm& o,
                                                      const Pose& pose_table) const {
-  const double sr = options_.pose_prior_rot_rad, st = options_.pose_prior_trans_m;
   const Anchor* best = &o.anchors.front();
   double best_v = -kInf;
   for (const Anchor& a : o.anchors) {
-    const double v = a.log_weight + pose_exponent(a.pose, pose_table, sr, st);
+    const double v = a.log_weight + anchor_term(a.pose, pose_table);
     if (v > best_v) best = &a, best_v = v;
   }
   return *best;
@@ -278,8 +293,17 @@ Eigen::VectorXd Likelihood::whitened_residuals(std::size_t i, const Pose& pose_t
 Eigen::VectorXd Likelihood::inlier_weights(std::size_t i, const Pose& pose_table) const {
   const Eigen::VectorXd r = whitened_residuals(i, pose_table);
   Eigen::VectorXd w = Eigen::VectorXd::Ones(r.size());
-  if (!robust_) return w;
   const ObjectTerm& o = objects_[i];
+  if (scores_pose(o) && options_.pose_prior_broad_fraction > 0 && r.size() >= 6) {
+    // The heavy-tailed pose term as reweighted least squares: the narrow component's
+    // responsibility plus the broad one's over scale^2 (the last six residuals).
+    const double q = 0.5 * r.tail<6>().squaredNorm(),
+                 s2 = std::pow(options_.pose_prior_broad_scale, 2);
+    const double narrow = log_narrow_ - q, broad = log_broad_ - q / s2;
+    const double resp = std::exp(narrow - log_add(narrow, broad));
+    w.tail<6>().setConstant(resp + (1 - resp) / s2);
+  }
+  if (!robust_) return w;
   Eigen::Index at = 0;
   for (const View& v : o.views) {
     const CameraTerm& c = cameras_[v.camera];

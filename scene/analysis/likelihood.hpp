@@ -56,6 +56,12 @@ struct LikelihoodOptions {
   /// pose from the same keypoints, which All would count twice). The CLI's default is All
   /// (measured in docs/scene-eval.md).
   PosePriorScope pose_prior_scope = PosePriorScope::Unobserved;
+  /// Heavy-tailed pose prior (issue #14, miss 3 of docs/scene-eval.md): the pose term becomes a
+  /// mixture (1 - f) N(sigma) + f N(broad_scale x sigma) per anchor, so that an estimate three
+  /// sigma off no longer holds the box against its keypoints. Default 0: the Gaussian.
+  double pose_prior_broad_fraction = 0;
+  /// The broad component's sigmas over the narrow ones. Default 4.
+  double pose_prior_broad_scale = 4;
   /// Default gaussian: on clean keypoints it is exactly the paper's model, and robust costs
   /// nothing there either (docs/scene-sensors.md measures both).
   LikelihoodModel model = LikelihoodModel::Gaussian;
@@ -133,6 +139,8 @@ class Likelihood {
     double log_outlier = 0;         ///< log(F / (width height))
   };
   [[nodiscard]] double pose_prior(const ObjectTerm& o, const Pose& pose_table) const;
+  /// One anchor's pose term (without its weight): the Gaussian or the heavy-tailed mixture.
+  [[nodiscard]] double anchor_term(const Pose& anchor, const Pose& pose_table) const;
   /// The anchor of `o` with the largest weighted pose-prior term at `pose_table`.
   [[nodiscard]] const Anchor& nearest_anchor(const ObjectTerm& o, const Pose& pose_table) const;
   [[nodiscard]] bool scores_pose(const ObjectTerm& o) const {
@@ -146,9 +154,10 @@ class Likelihood {
   LikelihoodOptions options_;
   std::vector<ObjectTerm> objects_;
   bool robust_ = false;
-  double log_inlier_ = 0;         ///< log(1 - F)
-  double log_outlier_depth_ = 0;  ///< log(F / depth_outlier_range_m)
-  double log_norm_pose_ = 0;      ///< normalizer of the 6-d pose prior
+  double log_inlier_ = 0;                  ///< log(1 - F)
+  double log_outlier_depth_ = 0;           ///< log(F / depth_outlier_range_m)
+  double log_norm_pose_ = 0;               ///< normalizer of the 6-d pose prior
+  double log_narrow_ = 0, log_broad_ = 0;  ///< mixture: log(1 - f), log f - 6 log scale
 };
 
 }  // namespace ksmc::scene

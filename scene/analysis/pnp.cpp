@@ -209,7 +209,9 @@ std::optional<Pose> depth_fit(const Scene& scene, std::size_t i, bool ransac) {
 }  // namespace
 
 Pose refine_pose(const Likelihood& lik, std::size_t i, const Pose& start) {
-  const bool robust = lik.options().model == LikelihoodModel::Robust;
+  // Robust keypoints or a heavy-tailed pose term: iteratively reweighted.
+  const bool robust =
+      lik.options().model == LikelihoodModel::Robust || lik.options().pose_prior_broad_fraction > 0;
   Pose x = start;
   double lambda = 1e-3;
   for (int round = 0; round < (robust ? 4 : 1); ++round) {

@@ -41,11 +41,14 @@ std::vector<PoseUncertainty> pose_uncertainty(const Scene& scene, const Likeliho
     PoseUncertainty& u = out[i];
     u.position_covariance = Eigen::Matrix3d::Identity() * o.proposal.trans_m * o.proposal.trans_m;
     u.tilt_sigma_rad = o.proposal.rot_rad;
+    u.factor.diagonal() << o.proposal.rot_rad, o.proposal.rot_rad, o.proposal.rot_rad,
+        o.proposal.trans_m, o.proposal.trans_m, o.proposal.trans_m;
     const std::optional<Pose> fit = pnp_pose(scene, likelihood, i, o.pose_table);
     if (!fit) continue;
     const auto L = laplace_factor(likelihood, i, *fit);
     if (!L) continue;
     const Eigen::Matrix<double, 6, 6> cov = *L * L->transpose();
+    u.factor = *L;
     u.position_covariance = cov.bottomRightCorner<3, 3>();
     // A rotation moves the box's surface too: a point at the half diagonal r from the centre by up
     // to r sigma_rot (sigma_rot the rotation covariance's largest axis). Added isotropically, so

@@ -28,6 +28,9 @@ struct PoseUncertainty {
   Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();
   double tilt_sigma_rad = 0;       ///< std. dev. of the rotation about the worst horizontal axis
   bool from_observations = false;  ///< Laplace fit (else the object's proposal_sigma)
+  /// Cholesky factor of the whole 6 x 6 covariance (laplace_factor; without a fit the diagonal of
+  /// proposal_sigma), for drawing poses (soft_evidence.hpp).
+  Eigen::Matrix<double, 6, 6> factor = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 /// Per object: the Laplace covariance at its data-driven fit; objects without a fit (no or too

@@ -156,6 +156,7 @@ SceneEval evaluate_scene(const std::string& name, const Scene& scene, const Scen
     run.seed = options.seed + r;
     AnalyzeOptions a = options.analyze;
     a.ddmcmc.seed = run.seed;
+    a.soft.seed = run.seed;
     a.marginals.mcsat.sampler.seed = run.seed;
     a.marginals.gibbs.sampler.seed = run.seed;
     run.objects.assign(scene.objects.size(), ObjectDecision{kNaN, kNaN});
@@ -180,7 +181,10 @@ SceneEval evaluate_scene(const std::string& name, const Scene& scene, const Scen
           res.marginals = res.initial_marginals;
         }
       }
-      res.graph = build_scene_graph(scene, res.chain.best.evidence, res.marginals);
+      // The analysis' own graph for its answer (soft evidence draws its support edges); the
+      // graph of the given poses otherwise.
+      if (options.poses != EvalPoses::Best || !res.soft)
+        res.graph = build_scene_graph(scene, res.chain.best.evidence, res.marginals);
       for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const SceneGraphNode& node = res.graph.nodes.at(i + 1);
         ObjectDecision& d = run.objects[i];

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -49,6 +50,8 @@ std::string EvidenceOptions::validate() const {
   // A negative margin would let higher() be symmetric (rule r6 forbids it).
   if (!(std::isfinite(higher_margin_m) && higher_margin_m >= 0))
     return fmt::format("higher_margin_m: must be a finite number >= 0, got {}", higher_margin_m);
+  if (!std::isfinite(higher_overlap_m))
+    return fmt::format("higher_overlap_m: must be a finite number, got {}", higher_overlap_m);
   if (!(std::isfinite(uncertainty_k) && uncertainty_k >= 0))
     return fmt::format("uncertainty_k: must be a finite number >= 0, got {}", uncertainty_k);
   if (!std::isfinite(intersect_uncertainty_k))
@@ -158,9 +161,34 @@ bool is_stable(const Box& box, const EvidenceOptions& options) {
   return box.axes.row(2).cwiseAbs().maxCoeff() >= std::cos(options.vertical_angle_rad);
 }
 
+double footprint_overlap(const Box& a, const Box& b) {
+  const auto va = a.vertices(), vb = b.vertices();
+  double overlap = std::numeric_limits<double>::infinity();
+  for (const Box* box : {&a, &b})
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector2d axis = box->axes.col(k).head<2>();
+      if (axis.norm() < 0.2) continue;  // a (nearly) vertical axis: no footprint edge
+      axis.normalize();
+      auto interval = [&axis](const std::array<Eigen::Vector3d, 8>& v) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const auto& p : v) {
+          const double t = axis.dot(p.head<2>());
+          lo = std::min(lo, t);
+          hi = std::max(hi, t);
+        }
+        return std::pair{lo, hi};
+      };
+      const auto [alo, ahi] = interval(va);
+      const auto [blo, bhi] = interval(vb);
+      overlap = std::min(overlap, std::min(ahi, bhi) - std::max(alo, blo));
+    }
+  return overlap;
+}
+
 bool is_higher(const Box& a, const Box& b, const EvidenceOptions& options) {
   const double zb = options.higher_rule == HigherRule::Centre ? b.centre.z() : b.max_z();
-  return a.centre.z() > zb + options.higher_margin_m;
+  if (!(a.centre.z() > zb + options.higher_margin_m)) return false;
+  return options.higher_overlap_m < 0 || footprint_overlap(a, b) > options.higher_overlap_m;
 }
 
 std::vector<Box> scene_bodies(const Scene& scene, std::span<const Pose> object_poses) {

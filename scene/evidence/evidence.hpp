@@ -32,6 +32,11 @@ struct EvidenceOptions {
   double vertical_angle_rad = 5.0 * std::numbers::pi / 180.0;
   double higher_margin_m = 0.0;  ///< higher(a,b) needs z_a > z_b + margin (see docs)
   HigherRule higher_rule = HigherRule::CentreAboveTop;  ///< what z_a and z_b are (see HigherRule)
+  /// When >= 0 (issue #14; off, -1, by default: the paper's higher), higher(a, b) also needs the
+  /// two boxes' footprints on the table plane to overlap by more than this (metres), so that a
+  /// box that only touches the side of a lower neighbour is not above it (rule r10 would make it
+  /// a support). footprint_overlap() has the measure.
+  double higher_overlap_m = -1;
   /// Evidence under pose uncertainty (issue #14, docs/scene-analysis.md): when > 0 and
   /// `position_covariance` holds one matrix per object, the tolerances of a pair follow the
   /// uncertainty of its gap: with sigma the standard deviation of the two boxes' relative position
@@ -81,7 +86,12 @@ PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& op
 
 /// stable(o): some box axis within vertical_angle_rad of the table's z axis.
 bool is_stable(const Box& box, const EvidenceOptions& options);
-/// higher(a, b) by options.higher_rule and options.higher_margin_m.
+/// How far the footprints of a and b on the table plane (z = 0) overlap: the smallest overlap of
+/// their projections onto the horizontal parts of the six box axes (exact for upright boxes,
+/// whose footprints are those rectangles; an upper bound otherwise). Negative: the gap between
+/// the footprints along the best separating direction of those.
+[[nodiscard]] double footprint_overlap(const Box& a, const Box& b);
+/// higher(a, b) by options.higher_rule and options.higher_margin_m (and higher_overlap_m).
 bool is_higher(const Box& a, const Box& b, const EvidenceOptions& options);
 
 /// The bodies as boxes in the table frame: 0 = the table, i + 1 = object i with `object_poses[i]`.

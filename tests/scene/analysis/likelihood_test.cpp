@@ -115,6 +115,42 @@ TEST(Likelihood, PosePriorOnEveryObjectAddsTheEstimateTerm) {
   EXPECT_NEAR(Likelihood(bare, all).object_log_likelihood(0, p), norm - 4, 1e-9);
 }
 
+TEST(Likelihood, HeavyTailedPosePriorIsTheMixture) {
+  Scene s;
+  s.camera = testing::test_camera();
+  s.table = testing::test_table();
+  std::mt19937_64 rng(5);
+  testing::add_object(s, "1", {0.05, 0.04, 0.05}, testing::make_pose({0.02, 0.01, 0.05}), 14, 1.0,
+                      rng);
+  Scene bare = s;  // the pose prior alone
+  bare.objects[0].keypoints = {};
+  LikelihoodOptions gauss;
+  gauss.pose_prior_rot_rad = 0.05;
+  gauss.pose_prior_trans_m = 0.004;
+  LikelihoodOptions heavy = gauss;
+  heavy.pose_prior_broad_fraction = 0.1;
+  heavy.pose_prior_broad_scale = 4;
+  const Likelihood lg(bare, gauss), lh(bare, heavy);
+  const double norm = -3 * std::log(0.05 * std::sqrt(2 * std::numbers::pi)) -
+                      3 * std::log(0.004 * std::sqrt(2 * std::numbers::pi));
+  // 12 mm (3 sigma) along z: exponent -4.5 narrow, -4.5/16 broad (sigmas 4x, density / 4^6).
+  const Pose p = testing::make_pose({0.02, 0.01, 0.062});
+  EXPECT_NEAR(lg.object_log_likelihood(0, p), norm - 4.5, 1e-9);
+  const double mix = std::log(0.9 * std::exp(-4.5) + 0.1 / std::pow(4.0, 6) * std::exp(-4.5 / 16));
+  EXPECT_NEAR(lh.object_log_likelihood(0, p), norm + mix, 1e-9);
+  // The IRLS weights of the six pose residuals: the narrow responsibility + the broad's / 16.
+  LikelihoodOptions all = heavy;
+  all.pose_prior_scope = PosePriorScope::All;
+  const Likelihood la(s, all);
+  const Eigen::VectorXd w = la.inlier_weights(0, p);
+  const double narrow = 0.9 * std::exp(-4.5), broad = 0.1 / std::pow(4.0, 6) * std::exp(-4.5 / 16);
+  const double resp = narrow / (narrow + broad);
+  EXPECT_NEAR(w(w.size() - 1), resp + (1 - resp) / 16, 1e-9);
+  EXPECT_EQ(w(0), 1.0);  // keypoints keep weight 1 under the Gaussian model
+  heavy.pose_prior_broad_fraction = 1;
+  EXPECT_NE(heavy.validate().find("pose_prior_broad_fraction"), std::string::npos);
+}
+
 TEST(Likelihood, PosePriorOnEveryObjectPullsTheFitTowardsTheEstimate) {
   // 14 keypoints at 1 px leave the depth uncertain by centimetres; the estimate 12 mm off along z
   // with a 4 mm sigma: the fit moves most of the way to it, and the Laplace covariance shrinks.

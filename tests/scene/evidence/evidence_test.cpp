@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "tests/scene/test_boxes.hpp"
@@ -244,6 +245,37 @@ TEST(Evidence, PosesMustMatchTheObjects) {
   b.add("1", {0, 0, 0.05}, kCube);
   std::vector<Pose> none;
   EXPECT_THROW(compute_evidence(b.scene, none, {}), std::invalid_argument);
+}
+
+TEST(Evidence, FootprintOverlap) {
+  // Upright 10 cm cubes: side by side with a 1 cm gap, stacked with a 3 cm offset, turned 45 deg.
+  const Box base = box({0, 0, 0.05}, {0.05, 0.05, 0.05});
+  EXPECT_NEAR(footprint_overlap(base, box({0.11, 0, 0.05}, {0.05, 0.05, 0.05})), -0.01, 1e-12);
+  EXPECT_NEAR(footprint_overlap(base, box({0.03, 0, 0.15}, {0.05, 0.05, 0.05})), 0.07, 1e-12);
+  const Box turned = box({0.12, 0, 0.15}, {0.05, 0.05, 0.05}, rot(kZ, kPi / 4));
+  // Along x the turned cube spans 0.12 +- 0.0707: 0.0493 .. 0.1907, the base -0.05 .. 0.05.
+  EXPECT_NEAR(footprint_overlap(base, turned), 0.05 - (0.12 - 0.05 * std::sqrt(2.0)), 1e-9);
+  EXPECT_DOUBLE_EQ(footprint_overlap(base, turned), footprint_overlap(turned, base));
+}
+
+TEST(Evidence, HigherNeedsFootprintOverlapWhenAsked) {
+  // A 10 cm cube on a 10 cm cube (upper), next to a 6 cm one on the table (touching its side):
+  // the upper cube's centre (15 cm) is above the low box's top (6 cm), but not over it.
+  Builder b;
+  b.add("1", {0, 0, 0.05}, {0.05, 0.05, 0.05})
+      .add("2", {0, 0, 0.15}, {0.05, 0.05, 0.05})
+      .add("3", {0.081, 0, 0.03}, {0.03, 0.03, 0.03});
+  EvidenceOptions paper;
+  EXPECT_TRUE(b.evidence(paper).at(b.evidence(paper).higher, 2, 3));  // the paper's higher
+  EvidenceOptions o;
+  o.higher_overlap_m = 0.01;
+  const SceneEvidence ev = b.evidence(o);
+  EXPECT_FALSE(ev.at(ev.higher, 2, 3));  // 2 is not over 3
+  EXPECT_TRUE(ev.at(ev.higher, 2, 1));   // 2 rests on 1
+  EXPECT_TRUE(ev.at(ev.higher, 1, 0));   // everything is over the table
+  EXPECT_TRUE(ev.at(ev.higher, 3, 0));
+  o.higher_overlap_m = std::numeric_limits<double>::infinity();
+  EXPECT_NE(o.validate().find("higher_overlap_m"), std::string::npos);
 }
 
 }  // namespace
