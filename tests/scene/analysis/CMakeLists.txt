@@ -6,3 +6,4 @@ ksmc_add_test(scene_analyze_test SOURCES analyze_test.cpp LIBS ksmc::scene nlohm
 ksmc_add_test(scene_graph_test SOURCES scene_graph_test.cpp LIBS ksmc::scene)
 ksmc_add_test(scene_sensors_test SOURCES sensors_test.cpp LIBS ksmc::scene)
 ksmc_add_test(scene_soft_evidence_test SOURCES soft_evidence_test.cpp LIBS ksmc::scene)
+ksmc_add_test(scene_extended_rules_test SOURCES extended_rules_test.cpp LIBS ksmc::scene)
