@@ -3,8 +3,9 @@
 # `ksmc scene synth` under OUT (default out/hard): the paper's camera (640 x 480, f = 525 px),
 # 14 keypoints an object, 2 deg / 4 mm pose noise, 1 px keypoint noise.
 #   scripts/make_hard_sets.sh [OUT] [COUNT]
-# Each kind is written twice: dev/<kind> (seed 1, the set tuned on) and held_out/<kind> (seed
-# 1001, kept for the final measurement only). COUNT scenes a set (default 20; 10 for the 15- and
+# Each kind is written three times: dev/<kind> (seed 1, the set tuned on), held_out/<kind> (seed
+# 1001, kept for the final measurement only) and final/<kind> (seed 3001, first run in session 6
+# after held_out had been looked at: a clean held-out figure). COUNT scenes a set (default 20; 10 for the 15- and
 # 30-object sets). Existing sets are left as they are.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -35,11 +36,12 @@ declare -A kinds=(
                --hidden-under-stack --lean-probability 0.5 --aframe-probability 0.3
                --min-objects 28 --max-objects 30"
 )
-mkdir -p "$out/dev" "$out/held_out"
+mkdir -p "$out/dev" "$out/held_out" "$out/final"
 for kind in fig1 towers boards objects15 objects30; do
-  for part in dev held_out; do
+  for part in dev held_out final; do
     seed=1
     [ "$part" = held_out ] && seed=1001
+    [ "$part" = final ] && seed=3001
     dir="$out/$part/$kind"
     if [ -d "$dir" ] && [ -n "$(ls -A "$dir")" ]; then
       echo "$dir: exists, kept"
