@@ -24,6 +24,7 @@ add_library(ksmc_cli STATIC
   grounding_flags.cpp
   alchemy_flags.cpp
   run_app.cpp
+  scene_dispatch.cpp
   check_command.cpp
   ground_command.cpp
   infer_command.cpp
@@ -43,8 +44,11 @@ target_link_libraries(ksmc_cli PUBLIC ksmc::engine CLI11::CLI11 fmt::fmt
                       nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_link_libraries(ksmc_cli PUBLIC ksmc::format ksmc::lsp)
 # CLI11 (header-only, 114,000 lines preprocessed) was half the compile time of every command's
-# file: it is compiled once per library as a precompiled header (docs/startup.md "Build time").
-target_precompile_headers(ksmc_cli PRIVATE <CLI/CLI.hpp>)
+# file. In a unity build (KSMC_UNITY_BUILD) each library is one unit that parses it once; without
+# one it is compiled once per library as a precompiled header (docs/startup.md "Build time").
+if(NOT KSMC_UNITY_BUILD)
+  target_precompile_headers(ksmc_cli PRIVATE <CLI/CLI.hpp>)
+endif()
 
 # The scene commands.
 add_library(ksmc_cli_scene STATIC
@@ -62,25 +66,23 @@ ksmc_unity_build(ksmc_cli_scene)
 target_link_libraries(ksmc_cli_scene PUBLIC ksmc_cli ksmc::scene_model ksmc::scene_evidence
                       ksmc::scene_analysis ksmc::scene_datasets ksmc::scene_report
                       nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
-target_precompile_headers(ksmc_cli_scene PRIVATE <CLI/CLI.hpp>)
+if(NOT KSMC_UNITY_BUILD)
+  target_precompile_headers(ksmc_cli_scene PRIVATE <CLI/CLI.hpp>)
+endif()
 
 # Where ksmc looks for ksmc-scene in an installation, relative to its own folder.
 file(RELATIVE_PATH KSMC_LIBEXEC_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_LIBEXECDIR}/ksmc)
+target_compile_definitions(ksmc_cli PRIVATE KSMC_LIBEXEC_FROM_BIN="${KSMC_LIBEXEC_FROM_BIN}")
 
-add_executable(ksmc main.cpp scene_dispatch.cpp)
+# main.cpp and scene_main.cpp include no CLI11 (cli/run_app.hpp run_main).
+add_executable(ksmc main.cpp)
 ksmc_target_defaults(ksmc)
-ksmc_unity_build(ksmc)
-# scene_dispatch.cpp
-target_compile_definitions(ksmc PRIVATE KSMC_LIBEXEC_FROM_BIN="${KSMC_LIBEXEC_FROM_BIN}")
 target_link_libraries(ksmc PRIVATE ksmc_cli)
-# main.cpp and scene_dispatch.cpp include CLI11 too: the command library's precompiled header.
-target_precompile_headers(ksmc REUSE_FROM ksmc_cli)
 
 add_executable(ksmc-scene scene_main.cpp)
 ksmc_target_defaults(ksmc-scene)
 target_link_libraries(ksmc-scene PRIVATE ksmc_cli_scene)
-target_precompile_headers(ksmc-scene REUSE_FROM ksmc_cli_scene)
 # Building ksmc builds ksmc-scene too, so `build/cli/ksmc scene ...` works after any build.
 add_dependencies(ksmc ksmc-scene)
 # ksmc-scene loads its pictures from ksmc-scene-draw.so (scene/render), built beside it.

@@ -2,8 +2,6 @@
 // This executable holds the MLN commands only; `ksmc scene ...` runs the ksmc-scene executable
 // (cli/scene_dispatch.cpp, docs/startup.md), so check/ground/infer/learn load no OpenCV, FCL or
 // Graphviz.
-#include <CLI/CLI.hpp>
-
 #include "cli/commands.hpp"
 #include "cli/run_app.hpp"
 #include "cli/scene_dispatch.hpp"
@@ -11,14 +9,15 @@
 int main(int argc, char** argv) {
   using namespace ksmc::cli;
   if (is_scene_command(argc, argv)) return run_scene_executable(argc, argv);
-  CLI::App app{kAppDescription};
-  Runner run;
-  add_check_command(app, run);
-  add_ground_command(app, run);
-  add_infer_command(app, run);
-  add_learn_command(app, run);
-  add_fmt_command(app, run);
-  add_lsp_command(app, run);
-  add_scene_dispatch(app, run, argc, argv);
-  return run_app(app, run, argc, argv);
+  return run_main(
+      [argc, argv](CLI::App& app, Runner& run) {
+        add_check_command(app, run);
+        add_ground_command(app, run);
+        add_infer_command(app, run);
+        add_learn_command(app, run);
+        add_fmt_command(app, run);
+        add_lsp_command(app, run);
+        add_scene_dispatch(app, run, argc, argv);
+      },
+      argc, argv);
 }

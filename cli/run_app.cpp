@@ -51,4 +51,11 @@ int run_app(CLI::App& app, Runner& run, int argc, char** argv) {
   return run ? run() : kBadInput;
 }
 
+int run_main(const AddCommands& add_commands, int argc, char** argv) {
+  CLI::App app{kAppDescription};
+  Runner run;
+  add_commands(app, run);
+  return run_app(app, run, argc, argv);
+}
+
 }  // namespace ksmc::cli

@@ -17,4 +17,12 @@ const char* version_text();
 /// code; usage errors give kBadInput, --help and --version kOk.
 int run_app(CLI::App& app, Runner& run, int argc, char** argv);
 
+/// The registration of an executable's commands on its top-level app.
+using AddCommands = std::function<void(CLI::App& app, Runner& run)>;
+
+/// The whole main() of an executable: makes the top-level app (kAppDescription), registers the
+/// commands and runs run_app. The mains themselves then include no CLI11 (its inline code is
+/// compiled once, in the command library: docs/startup.md "Build time").
+int run_main(const AddCommands& add_commands, int argc, char** argv);
+
 }  // namespace ksmc::cli
