@@ -42,17 +42,18 @@ std::optional<GroundSetup> prepare_grounding(Loaded&& loaded, const GroundSetupR
                                              grammar::SourceManager& sources,
                                              grammar::Diagnostics& diags) {
   // One world: several `---` databases in one file are separate worlds, for learning.
-  for (std::size_t i = 0; i < loaded.evidence.size(); ++i) {
-    if (loaded.evidence[i].databases.size() > 1) {
+  for (std::size_t i = 0; i < loaded.databases_per_file.size(); ++i) {
+    if (loaded.databases_per_file[i] > 1) {
       diags.error(grammar::SourceLoc{},
                   fmt::format("not supported yet: several databases at once ({} has {}, "
                               "separated by ---; they are separate worlds, for learning)",
-                              request.evidence_paths.at(i), loaded.evidence[i].databases.size()));
+                              request.evidence_paths.at(i), loaded.databases_per_file[i]));
       return std::nullopt;
     }
   }
-  // The parsed evidence is built into loaded.built already: free it before the atoms are
-  // gathered, so that the two are not held at once (issue 18: peak memory per ground clause).
+  // The parsed evidence (none when read in pieces) is built into loaded.built already: free it
+  // before the atoms are gathered, so that the two are not held at once (issue 18: peak memory
+  // per ground clause).
   std::vector<grammar::ast::DbFile>().swap(loaded.evidence);
   GroundSetup out;
   if (loaded.built.databases.size() == 1) {

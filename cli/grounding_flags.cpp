@@ -40,6 +40,7 @@ LoadRequest load_request(std::string_view command, const GroundingFlags& flags) 
   request.evidence_paths = flags.evidence;
   request.parse.dialect = resolve_dialect(std::string(command), flags.dialect, flags.model);
   request.build.dialect = request.parse.dialect;
+  request.evidence_in_pieces = true;
   return request;
 }
 

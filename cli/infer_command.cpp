@@ -224,6 +224,8 @@ int run_infer(const InferArgs& args) {
   std::optional<engine::GroundNetwork> net;
   try {
     net = engine::ground(model, setup->world, setup->query, setup->options, diags);
+    // The network is self-contained: the evidence atoms are not needed any more (issue 18).
+    std::vector<engine::EvidenceAtom>().swap(setup->world.atoms);
   } catch (const engine::GroundingStopped& stop) {
     print_diagnostics(diags, sources, kCommand);
     return report_grounding_stopped(kCommand, stop, sources, args.sampler.max_seconds);

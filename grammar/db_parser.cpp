@@ -9,6 +9,8 @@
 // Every argument in a .db line is a constant, whatever its case (`shape(c, round)` in pracmln
 // databases names the constants c and round).
 
+#include <algorithm>
+#include <limits>
 #include <set>
 
 #include "grammar/db_simple_line.hpp"
@@ -42,59 +44,86 @@ std::string blank(SourceManager& sources, Diagnostics& diags, std::uint32_t file
 
 }  // namespace
 
-std::optional<ast::DbFile> parse_db_text(const std::string& name, std::string text,
-                                         SourceManager& sources, Diagnostics& diags) {
-  std::uint32_t file = sources.add(name, std::move(text));
+namespace {
+
+/// Takes a piece: (database, first, last, expected atoms); may move the database out.
+using PieceTaker = std::function<void(ast::Database&, bool, bool, std::size_t)>;
+
+/// The statements of a registered .db file, handed to `take` in pieces of at most
+/// `piece_atoms` atoms (and at the end of each database).
+void parse_db_pieces(std::uint32_t file, SourceManager& sources, Diagnostics& diags,
+                     std::size_t piece_atoms, const PieceTaker& take) {
   const std::string blanked = blank(sources, diags, file);
   ParseContext pc{blanked.data(),   file,    &sources,
                   Dialect::Alchemy, nullptr, detail::line_starts(blanked)};
-
-  ast::DbFile out;
-  out.databases.emplace_back();
-  out.databases.back().loc = sources.locate(file, 0);
   const std::vector<StatementRange> ranges = detail::split_db_statements(blanked);
+  ast::Database piece;
+  piece.loc = sources.locate(file, 0);
+  bool first = true;
+  std::size_t left = ranges.size();  // statements not yet read
   // One atom a statement, nearly always: reserving once saves moving every atom parsed so far
   // on each growth (an atom is about 200 bytes; 40 % of reading a large .db went there).
-  out.databases.back().atoms.reserve(ranges.size());
+  piece.atoms.reserve(std::min(piece_atoms, left));
+  auto hand_over = [&](bool last) {
+    take(piece, first, last, first ? left + piece.atoms.size() : 0);
+    first = last;
+    piece.atoms.clear();
+    piece.domains.clear();
+  };
   for (StatementRange r : ranges) {
+    --left;
     if (is_separator(blanked, r)) {
-      out.databases.emplace_back();
-      out.databases.back().loc = sources.locate(file, r.begin);
+      hand_over(true);
+      piece.loc = sources.locate(file, r.begin);
       continue;
     }
+    if (piece.atoms.size() >= piece_atoms) hand_over(false);
     if (auto e = detail::check_db_statement(blanked, r)) {
       diags.error(sources.locate(file, e->offset), e->message);
       continue;
     }
-    const char* first = blanked.data() + r.begin;
-    const char* last = blanked.data() + r.end;
-    ast::Database& current = out.databases.back();
-    if (detail::parse_simple_evidence(pc, first, last, current.atoms.emplace_back())) continue;
-    current.atoms.pop_back();
+    const char* first_char = blanked.data() + r.begin;
+    const char* last_char = blanked.data() + r.end;
+    if (detail::parse_simple_evidence(pc, first_char, last_char, piece.atoms.emplace_back())) {
+      continue;
+    }
+    piece.atoms.pop_back();
     try {
       detail::DbLine line;
-      if (!detail::parse_db_line(pc, first, last, line)) {
+      if (!detail::parse_db_line(pc, first_char, last_char, line)) {
         const std::string range = detail::number_out_of_range(blanked, r.begin, r.end);
-        if (!range.empty()) throw SyntaxError(first, "soft evidence probability: " + range);
-        throw SyntaxError(first,
+        if (!range.empty()) throw SyntaxError(first_char, "soft evidence probability: " + range);
+        throw SyntaxError(first_char,
                           "expected an evidence atom ('p(A, B)', '!p(A)', '?p(A)', "
                           "'0.7 p(A)'), a domain 'type = {A, B}', a function mapping "
                           "'C = f(A)' or '---', found '" +
                               detail::token_at(blanked, r.begin, r.end) + "'");
       }
-      ast::Database& db = out.databases.back();
       if (line.kind == detail::DbLine::Kind::Domain) {
-        db.domains.push_back(std::move(line.domain));
+        piece.domains.push_back(std::move(line.domain));
         continue;
       }
       if (line.atom.soft && !(line.atom.probability >= 0.0 && line.atom.probability <= 1.0)) {
-        throw SyntaxError(first, "soft evidence probability must be between 0 and 1");
+        throw SyntaxError(first_char, "soft evidence probability must be between 0 and 1");
       }
-      db.atoms.push_back(std::move(line.atom));
+      piece.atoms.push_back(std::move(line.atom));
     } catch (const SyntaxError& e) {
       diags.error(pc.loc(e.where), e.what());
     }
   }
+  hand_over(true);
+}
+
+}  // namespace
+
+std::optional<ast::DbFile> parse_db_text(const std::string& name, std::string text,
+                                         SourceManager& sources, Diagnostics& diags) {
+  std::uint32_t file = sources.add(name, std::move(text));
+  ast::DbFile out;
+  // Each database in one piece, moved out whole.
+  parse_db_pieces(
+      file, sources, diags, std::numeric_limits<std::size_t>::max(),
+      [&](ast::Database& db, bool, bool, std::size_t) { out.databases.push_back(std::move(db)); });
   return out;
 }
 
@@ -103,6 +132,18 @@ std::optional<ast::DbFile> parse_db_file(const std::string& path, SourceManager&
   auto content = detail::read_whole_file(path);
   if (!content) return std::nullopt;
   return parse_db_text(path, std::move(*content), sources, diags);
+}
+
+bool parse_db_file_pieces(const std::string& path, SourceManager& sources, Diagnostics& diags,
+                          std::size_t piece_atoms, const DbPieceSink& sink) {
+  auto content = detail::read_whole_file(path);
+  if (!content) return false;
+  std::uint32_t file = sources.add(path, std::move(*content));
+  parse_db_pieces(file, sources, diags, std::max<std::size_t>(piece_atoms, 1),
+                  [&](ast::Database& db, bool first, bool last, std::size_t expected) {
+                    sink(DbPiece{db, first, last, expected});
+                  });
+  return true;
 }
 
 std::optional<std::vector<ast::QueryItem>> parse_query_text(const std::string& name,

@@ -3,6 +3,8 @@
 /// crosses this header). Every syntax error is added to `diags` with its location; parsing
 /// recovers at the next line/statement where it can so that several errors are reported at once.
 
+#include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -41,6 +43,23 @@ std::optional<ast::DbFile> parse_db_file(const std::string& path, SourceManager&
                                          Diagnostics& diags);
 std::optional<ast::DbFile> parse_db_text(const std::string& name, std::string text,
                                          SourceManager& sources, Diagnostics& diags);
+
+/// A piece of a database, as parse_db_file_pieces hands it over: `db` holds the domain
+/// declarations and atoms read since the previous piece (its loc is the database's); `first`
+/// and `last` mark a database's first and final piece; `expected_atoms` is, on a first piece,
+/// the number of statements left in the file (a hint for reserving).
+struct DbPiece {
+  const ast::Database& db;
+  bool first = true;
+  bool last = true;
+  std::size_t expected_atoms = 0;
+};
+using DbPieceSink = std::function<void(const DbPiece&)>;
+/// parse_db_file without holding the whole file's atoms at once: every `piece_atoms` atoms (and
+/// at the end of each database) the piece read so far goes to `sink` and is cleared. The same
+/// statements, diagnostics and order as parse_db_file. False when the file cannot be read.
+bool parse_db_file_pieces(const std::string& path, SourceManager& sources, Diagnostics& diags,
+                          std::size_t piece_atoms, const DbPieceSink& sink);
 
 /// A query list as given to `-q` ("smokes,friends(Anna,x)"), or a query file (one or more items
 /// a line, comma-separated, `//` comments). Locations point into the registered text.

@@ -13,6 +13,14 @@ namespace {
 constexpr std::uint64_t kDenseLimit = std::uint64_t{1} << 22;
 /// Bound on all dense arrays of one run together (entries); past it, hash maps.
 constexpr std::uint64_t kDenseBudget = std::uint64_t{1} << 25;
+/// Dense arrays of up to this many atoms are always taken (256 kB).
+constexpr std::uint64_t kAlwaysDense = std::uint64_t{1} << 16;
+/// A closed-world predicate (no atom is created in grounding: its states are its evidence)
+/// above kAlwaysDense gets a dense array only when its evidence fills at least one entry in
+/// this many. Its evidence spread over a sparse array touches nearly every page of it: the
+/// Friends of 2,000 synthetic smokers (20,000 of 4 M atoms) made 16 MB resident of the 30 MB
+/// of the whole run (issue 18, memory per ground clause).
+constexpr std::uint64_t kSparseFill = 64;
 }  // namespace
 
 ModelAtoms::ModelAtoms(const Model& model) : model_(&model) {
@@ -94,7 +102,8 @@ void ModelAtoms::args_of(PredId p, std::uint64_t key, std::vector<ConstId>& out)
   }
 }
 
-AtomTable::AtomTable(const ModelAtoms& atoms, std::vector<std::uint8_t> closed_world)
+AtomTable::AtomTable(const ModelAtoms& atoms, std::vector<std::uint8_t> closed_world,
+                     std::span<const std::uint64_t> evidence_atoms)
     : atoms_(&atoms), closed_world_(std::move(closed_world)) {
   const std::size_t npred = atoms.model().predicates.size();
   stores_.resize(npred);
@@ -103,7 +112,9 @@ AtomTable::AtomTable(const ModelAtoms& atoms, std::vector<std::uint8_t> closed_w
   for (std::size_t p = 0; p < npred; ++p) {
     const PredId pid = make_id<PredId>(p);
     const std::uint64_t n = atoms.num_atoms(pid);
-    if (!atoms.overflows(pid) && n > 0 && n <= kDenseLimit && n <= budget) {
+    const bool sparse_evidence = closed_world_[p] != 0 && p < evidence_atoms.size() &&
+                                 n > kAlwaysDense && evidence_atoms[p] * kSparseFill < n;
+    if (!atoms.overflows(pid) && n > 0 && n <= kDenseLimit && n <= budget && !sparse_evidence) {
       static_assert(kStateDefault == 0, "dense stores are zero-initialised by calloc");
       auto* mem = static_cast<std::uint32_t*>(std::calloc(n, sizeof(std::uint32_t)));
       if (mem == nullptr) throw std::bad_alloc();

@@ -67,7 +67,11 @@ class ModelAtoms {
 /// Per-run atom states, with the world assumption of every predicate.
 class AtomTable {
  public:
-  AtomTable(const ModelAtoms& atoms, std::vector<std::uint8_t> closed_world);
+  /// `evidence_atoms`: per predicate, how many atoms the evidence gives (empty: unknown). A
+  /// closed-world predicate whose evidence fills little of its possible atoms keeps a hash map
+  /// even when a dense array would fit (see kSparseFill in atom_table.cpp).
+  AtomTable(const ModelAtoms& atoms, std::vector<std::uint8_t> closed_world,
+            std::span<const std::uint64_t> evidence_atoms = {});
   [[nodiscard]] const ModelAtoms& atoms() const { return *atoms_; }
   [[nodiscard]] bool closed_world(PredId p) const { return closed_world_[index(p)] != 0; }
 

@@ -186,7 +186,9 @@ std::optional<GroundNetwork> Grounder::ground(const Database& db,
   if (!world_assumptions(model, db, query, options, diags, closed)) return std::nullopt;
 
   GroundNetwork net;
-  detail::AtomTable table(impl_->atoms, std::move(closed));
+  std::vector<std::uint64_t> evidence_atoms(model.predicates.size(), 0);
+  for (const EvidenceAtom& a : db.atoms) ++evidence_atoms[index(a.pred)];
+  detail::AtomTable table(impl_->atoms, std::move(closed), evidence_atoms);
   detail::QueryMatcher matcher(model, query);
   detail::NetworkBuilder builder(table, net, matcher, options.max_clauses_per_grounding);
   detail::GroundRun run{model, db, options, diags, table, builder, net, {}, {}};

@@ -16,6 +16,22 @@ using grammar::Diagnostic;
 std::optional<BuiltModel> build_model(const ast::MlnFile& mln,
                                       const std::vector<ast::DbFile>& evidence,
                                       grammar::Diagnostics& diags, const BuildOptions& options) {
+  return build_model_fed(
+      mln,
+      [&](const grammar::DbPieceSink& sink) {
+        for (const ast::DbFile& file : evidence) {
+          for (const ast::Database& db : file.databases) {
+            sink(grammar::DbPiece{db, true, true, db.atoms.size()});
+          }
+        }
+        return true;
+      },
+      diags, options);
+}
+
+std::optional<BuiltModel> build_model_fed(const ast::MlnFile& mln, const EvidenceFeed& evidence,
+                                          grammar::Diagnostics& diags,
+                                          const BuildOptions& options) {
   const std::size_t errors_before = diags.error_count();
   BuildContext ctx(diags, options);
 
@@ -74,12 +90,16 @@ std::optional<BuiltModel> build_model(const ast::MlnFile& mln,
   }
 
   BuiltModel out;
-  for (const ast::DbFile& file : evidence) {
-    for (const ast::Database& db : file.databases) {
-      auto built = detail::build_database(ctx, db);
-      if (built) out.databases.push_back(std::move(*built));
-    }
-  }
+  std::optional<detail::DatabaseBuilder> current;
+  const bool read = evidence([&](const grammar::DbPiece& piece) {
+    if (piece.first) current.emplace(ctx, piece.db.loc, piece.expected_atoms);
+    current->add(piece.db);
+    if (!piece.last) return;
+    auto built = current->finish();
+    current.reset();
+    if (built) out.databases.push_back(std::move(*built));
+  });
+  if (!read) return std::nullopt;
 
   // The built-in successor functions over the final domains (only when all went well: a
   // failed database was dropped above).

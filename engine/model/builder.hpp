@@ -2,6 +2,7 @@
 /// Builds the typed Model and its databases from the AST, checking everything that can be
 /// checked before grounding. This is the only place in engine/ that reads grammar::ast.
 
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -47,6 +48,16 @@ std::optional<BuiltModel> build_model(const grammar::ast::MlnFile& mln,
                                       const std::vector<grammar::ast::DbFile>& evidence,
                                       grammar::Diagnostics& diags,
                                       const BuildOptions& options = {});
+
+/// Evidence handed over in pieces (grammar::parse_db_file_pieces): the feed calls the sink with
+/// every piece of every database in order and returns false when something could not be read.
+using EvidenceFeed = std::function<bool(const grammar::DbPieceSink&)>;
+/// build_model with the evidence from a feed, so that the whole evidence need not be parsed
+/// before it is built (issue 18: peak memory). Returns nullopt, without a diagnostic of its own,
+/// also when the feed returns false.
+std::optional<BuiltModel> build_model_fed(const grammar::ast::MlnFile& mln,
+                                          const EvidenceFeed& evidence, grammar::Diagnostics& diags,
+                                          const BuildOptions& options = {});
 
 /// A resolved query item: a predicate with each argument either fixed or free (nullopt).
 struct QueryPattern {

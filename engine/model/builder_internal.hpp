@@ -172,7 +172,37 @@ void add_numeric_predicate(BuildContext& ctx, const ast::PredicateDecl& decl);
 /// False after a located error.
 bool add_numeric_atoms(BuildContext& ctx, std::vector<Database>& databases);
 
-/// One evidence database; nullopt when it had errors.
+/// One evidence database, built from the pieces a parser hands over (or from one whole
+/// ast::Database): add() each piece in order, then finish(). A piece's domain declarations are
+/// added before its atoms.
+class DatabaseBuilder {
+ public:
+  /// `expected_atoms`: a hint for reserving (0: none).
+  DatabaseBuilder(BuildContext& ctx, SourceLoc loc, std::size_t expected_atoms);
+  void add(const ast::Database& piece);
+  /// The database; nullopt when it had errors.
+  std::optional<Database> finish();
+
+ private:
+  /// Index of an atom of out_ with a's predicate and arguments, or kNoAtom.
+  [[nodiscard]] std::uint32_t find(const EvidenceAtom& a) const;
+  /// Records out_.atoms[i] in the index (after find() found none like it).
+  void remember(std::uint32_t i);
+  static constexpr std::uint32_t kNoAtom = 0xFFFFFFFFu;
+
+  BuildContext* ctx_;
+  Database out_;
+  bool ok_ = true;
+  /// Per predicate: seen with anything other than a hard false atom?
+  std::vector<bool> only_false_, seen_;
+  /// out_.atoms by (predicate, arguments), for contradictions: open addressing with linear
+  /// probing over indices into out_.atoms (kNoAtom: empty), at most half full. 4 bytes a slot
+  /// instead of a hash-map node holding a copy of every atom's arguments (about 100 bytes an
+  /// atom; issue 18, memory per ground clause).
+  std::vector<std::uint32_t> slots_;
+};
+
+/// One whole evidence database; nullopt when it had errors.
 std::optional<Database> build_database(BuildContext& ctx, const ast::Database& db);
 
 /// The declared predicate whose name is nearest to `name` (same letters in another case, or

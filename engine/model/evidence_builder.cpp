@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <unordered_map>
+#include <utility>
 
 #include "engine/model/builder_internal.hpp"
 #include "fmt/format.h"
@@ -42,19 +43,12 @@ EvidenceAtom::Truth truth_of(ast::EvidenceAtom::Truth t) {
   return EvidenceAtom::Truth::Unknown;
 }
 
-/// An evidence atom's identity, (predicate, arguments), as a hash-map key.
-struct AtomKey {
-  std::uint32_t pred;
-  std::vector<ConstId> args;
-  friend bool operator==(const AtomKey&, const AtomKey&) = default;
-};
-struct AtomKeyHash {
-  std::size_t operator()(const AtomKey& k) const {
-    std::uint64_t h = 0x9E3779B97F4A7C15ull ^ k.pred;
-    for (ConstId c : k.args) h = (h ^ index(c)) * 0x100000001B3ull;
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
-};
+/// Hash of an evidence atom's identity, (predicate, arguments).
+std::size_t atom_hash(PredId pred, const std::vector<ConstId>& args) {
+  std::uint64_t h = 0x9E3779B97F4A7C15ull ^ index(pred);
+  for (ConstId c : args) h = (h ^ index(c)) * 0x100000001B3ull;
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
 
 std::string atom_text_of(const BuildContext& ctx, const PredicateInfo& info,
                          const std::vector<ConstId>& args) {
@@ -97,19 +91,64 @@ bool check_mutex(BuildContext& ctx, const Database& db) {
 
 }  // namespace
 
-std::optional<Database> build_database(BuildContext& ctx, const ast::Database& db) {
-  Database out;
-  out.loc = db.loc;
-  out.atoms.reserve(db.atoms.size());
-  bool ok = true;
-  for (const ast::DomainDecl& d : db.domains) add_domain(ctx, d);
+DatabaseBuilder::DatabaseBuilder(BuildContext& ctx, SourceLoc loc, std::size_t expected_atoms)
+    : ctx_(&ctx),
+      only_false_(ctx.model.predicates.size(), true),
+      seen_(ctx.model.predicates.size(), false) {
+  out_.loc = loc;
+  out_.atoms.reserve(expected_atoms);
+  std::size_t slots = 16;
+  while (slots < 2 * expected_atoms) slots *= 2;
+  slots_.assign(slots, kNoAtom);
+}
 
-  // Per predicate: seen with anything other than a hard false atom?
-  std::vector<bool> only_false(ctx.model.predicates.size(), true);
-  std::vector<bool> seen(ctx.model.predicates.size(), false);
-  // (pred, args) -> index into out.atoms, for contradictions.
-  std::unordered_map<AtomKey, std::size_t, AtomKeyHash> index_of;
-  index_of.reserve(db.atoms.size());
+std::uint32_t DatabaseBuilder::find(const EvidenceAtom& a) const {
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t s = atom_hash(a.pred, a.args) & mask;; s = (s + 1) & mask) {
+    const std::uint32_t i = slots_[s];
+    if (i == kNoAtom) return kNoAtom;
+    const EvidenceAtom& b = out_.atoms[i];
+    if (b.pred == a.pred && b.args == a.args) return i;
+  }
+}
+
+void DatabaseBuilder::remember(std::uint32_t i) {
+  if (2 * (out_.atoms.size() + 1) > slots_.size()) {
+    std::vector<std::uint32_t> old(2 * slots_.size(), kNoAtom);
+    old.swap(slots_);
+    for (std::uint32_t j : old) {
+      if (j != kNoAtom) remember(j);
+    }
+  }
+  const std::size_t mask = slots_.size() - 1;
+  const EvidenceAtom& a = out_.atoms[i];
+  std::size_t s = atom_hash(a.pred, a.args) & mask;
+  while (slots_[s] != kNoAtom) s = (s + 1) & mask;
+  slots_[s] = i;
+}
+
+std::optional<Database> DatabaseBuilder::finish() {
+  BuildContext& ctx = *ctx_;
+  for (std::size_t p = 0; p < seen_.size(); ++p) {
+    if (seen_[p] && only_false_[p]) out_.declared_closed.push_back(make_id<PredId>(p));
+  }
+  std::vector<std::uint32_t>().swap(slots_);
+  if (!check_mutex(ctx, out_)) ok_ = false;
+  ++ctx.databases_built;
+  if (!ok_) return std::nullopt;
+  return std::move(out_);
+}
+
+std::optional<Database> build_database(BuildContext& ctx, const ast::Database& db) {
+  DatabaseBuilder builder(ctx, db.loc, db.atoms.size());
+  builder.add(db);
+  return builder.finish();
+}
+
+void DatabaseBuilder::add(const ast::Database& db) {
+  BuildContext& ctx = *ctx_;
+  bool& ok = ok_;
+  for (const ast::DomainDecl& d : db.domains) add_domain(ctx, d);
 
   for (const ast::EvidenceAtom& given : db.atoms) {
     auto p = ctx.lookup_predicate(given.predicate, given.loc,
@@ -231,9 +270,8 @@ std::optional<Database> build_database(BuildContext& ctx, const ast::Database& d
       ctx.fuzzy_degrees[index(*p)].emplace_back(atom.args, degree);
       continue;
     }
-    auto [it, fresh] = index_of.emplace(AtomKey{index(*p), atom.args}, out.atoms.size());
-    if (!fresh) {
-      const EvidenceAtom& prev = out.atoms[it->second];
+    if (const std::uint32_t same = find(atom); same != kNoAtom) {
+      const EvidenceAtom& prev = out_.atoms[same];
       if (prev.truth == atom.truth && prev.soft_probability == atom.soft_probability) continue;
       Diagnostic& d = ctx.diags().error(
           a.loc, fmt::format("atom {} is given as {} and as {}", atom_text_of(ctx, info, atom.args),
@@ -242,19 +280,13 @@ std::optional<Database> build_database(BuildContext& ctx, const ast::Database& d
       ok = false;
       continue;
     }
-    seen[index(*p)] = true;
+    seen_[index(*p)] = true;
     if (atom.truth != EvidenceAtom::Truth::False || atom.soft_probability) {
-      only_false[index(*p)] = false;
+      only_false_[index(*p)] = false;
     }
-    out.atoms.push_back(std::move(atom));
+    out_.atoms.push_back(std::move(atom));
+    remember(static_cast<std::uint32_t>(out_.atoms.size() - 1));
   }
-  for (std::size_t p = 0; p < seen.size(); ++p) {
-    if (seen[p] && only_false[p]) out.declared_closed.push_back(make_id<PredId>(p));
-  }
-  if (!check_mutex(ctx, out)) ok = false;
-  ++ctx.databases_built;
-  if (!ok) return std::nullopt;
-  return out;
 }
 
 void add_successor_atoms(BuildContext& ctx, std::vector<Database>& databases) {

@@ -6,3 +6,4 @@ ksmc_add_test(builder_text_test SOURCES builder_text_test.cpp LIBS ksmc_model ks
 ksmc_add_test(alchemy_cnf_test SOURCES alchemy_cnf_test.cpp LIBS ksmc_model)
 ksmc_add_test(dialect_builder_test SOURCES dialect_builder_test.cpp LIBS ksmc_model ksmc_grammar)
 ksmc_add_test(numeric_builder_test SOURCES numeric_builder_test.cpp LIBS ksmc_model ksmc_grammar)
+ksmc_add_test(evidence_pieces_test SOURCES evidence_pieces_test.cpp LIBS ksmc_model ksmc_grammar)
