@@ -60,24 +60,25 @@ void parse_db_pieces(std::uint32_t file, SourceManager& sources, Diagnostics& di
   ast::Database piece;
   piece.loc = sources.locate(file, 0);
   bool first = true;
-  std::size_t left = ranges.size();  // statements not yet read
   // One atom a statement, nearly always: reserving once saves moving every atom parsed so far
   // on each growth (an atom is about 200 bytes; 40 % of reading a large .db went there).
-  piece.atoms.reserve(std::min(piece_atoms, left));
-  auto hand_over = [&](bool last) {
-    take(piece, first, last, first ? left + piece.atoms.size() : 0);
+  piece.atoms.reserve(std::min(piece_atoms, ranges.size()));
+  // `unread`: the statements not read yet, the current one included; on a database's first
+  // piece, its atoms and those are the most atoms the database can have.
+  auto hand_over = [&](bool last, std::size_t unread) {
+    take(piece, first, last, first ? piece.atoms.size() + (last ? 0 : unread) : 0);
     first = last;
     piece.atoms.clear();
     piece.domains.clear();
   };
-  for (StatementRange r : ranges) {
-    --left;
+  for (std::size_t k = 0; k < ranges.size(); ++k) {
+    const StatementRange r = ranges[k];
     if (is_separator(blanked, r)) {
-      hand_over(true);
+      hand_over(true, 0);
       piece.loc = sources.locate(file, r.begin);
       continue;
     }
-    if (piece.atoms.size() >= piece_atoms) hand_over(false);
+    if (piece.atoms.size() >= piece_atoms) hand_over(false, ranges.size() - k);
     if (auto e = detail::check_db_statement(blanked, r)) {
       diags.error(sources.locate(file, e->offset), e->message);
       continue;
@@ -111,7 +112,7 @@ void parse_db_pieces(std::uint32_t file, SourceManager& sources, Diagnostics& di
       diags.error(pc.loc(e.where), e.what());
     }
   }
-  hand_over(true);
+  hand_over(true, 0);
 }
 
 }  // namespace

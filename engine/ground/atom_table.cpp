@@ -121,6 +121,11 @@ AtomTable::AtomTable(const ModelAtoms& atoms, std::vector<std::uint8_t> closed_w
       stores_[p].dense.reset(mem);
       budget -= n;
     }
+    if (p < evidence_atoms.size()) {
+      // The evidence's keys and states, stored without growing step by step.
+      explicit_[p].reserve(evidence_atoms[p]);
+      if (!stores_[p].dense) stores_[p].sparse.reserve(evidence_atoms[p]);
+    }
   }
 }
 

@@ -71,9 +71,8 @@ std::string GroundRun::atom_text(PredId p, std::uint64_t key) const {
 }
 
 SourceLoc GroundRun::evidence_loc(PredId p, std::uint64_t key) const {
-  const auto& m = evidence_at[index(p)];
-  auto it = m.find(key);
-  return it == m.end() ? SourceLoc{} : db.atoms[it->second].loc;
+  const std::uint32_t i = evidence_at.find(p, key);
+  return i == EvidenceIndex::kNone ? SourceLoc{} : db.atoms[i].loc;
 }
 
 // Phases of one run, in grounder_phases.cpp.
@@ -191,8 +190,8 @@ std::optional<GroundNetwork> Grounder::ground(const Database& db,
   detail::AtomTable table(impl_->atoms, std::move(closed), evidence_atoms);
   detail::QueryMatcher matcher(model, query);
   detail::NetworkBuilder builder(table, net, matcher, options.max_clauses_per_grounding);
-  detail::GroundRun run{model, db, options, diags, table, builder, net, {}, {}};
-  run.evidence_at.resize(model.predicates.size());
+  detail::GroundRun run{
+      model, db, options, diags, table, builder, net, detail::EvidenceIndex(impl_->atoms, db), {}};
   run.fixed_count.assign(model.predicates.size(), 0);
 
   std::vector<std::pair<PredId, std::uint64_t>> soft;

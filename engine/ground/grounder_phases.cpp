@@ -37,16 +37,16 @@ bool load_evidence(GroundRun& run, std::vector<std::pair<PredId, std::uint64_t>>
       if (*prob <= 0.0) state = kStateFalse;
       if (state != kStateUnknown) prob.reset();
     }
-    auto& at = run.evidence_at[index(p)];
-    auto [it, fresh] = at.emplace(key, static_cast<std::uint32_t>(i));
-    if (!fresh) {
-      const EvidenceAtom& prev = run.db.atoms[it->second];
+    // Stored already: the table holds a state other than the default for it.
+    if (run.table.get(p, key) != kStateDefault) {
+      const EvidenceAtom& prev = run.db.atoms[run.evidence_at.find(p, key)];
       if (prev.truth == ea.truth && prev.soft_probability == ea.soft_probability) continue;
       auto& d = run.diags.error(ea.loc, "conflicting evidence for " + run.atom_text(p, key));
       d.notes.push_back({prev.loc, "first given here"});
       ok = false;
       continue;
     }
+    run.evidence_at.insert(p, key, static_cast<std::uint32_t>(i));
     run.table.set(p, key, state);
     run.table.add_explicit(p, key);
     if (state != kStateUnknown) ++run.fixed_count[index(p)];
@@ -325,7 +325,7 @@ void account_outside_atoms(GroundRun& run) {
       unknown += static_cast<double>(run.table.atoms().num_atoms(p)) -
                  static_cast<double>(run.fixed_count[pi]);
     } else {
-      for (const auto& [key, at] : run.evidence_at[pi]) {
+      for (const std::uint64_t key : run.table.explicit_keys(p)) {
         if (run.table.value(p, run.table.get(p, key)) == Value::Unknown) unknown += 1;
       }
     }

@@ -98,10 +98,19 @@ class McSatChain final : public Chain {
     if (plain_conditionals_) {
       // Every variable an atom whose features are single clauses: the conditionals come
       // straight from the SampleSAT state (the same values as through a WorldState).
-      for (const Variable& v : plan_->variables) {
+      // The variables in order, each reading its clauses' states at random places: the
+      // occurrence lists are asked for 16 variables ahead and the clause states 8 ahead, so
+      // that the reads overlap (issue 18: a sample's cost per clause grew with the network as
+      // the clause states left the caches).
+      const std::span<const Variable> vars = plan_->variables;
+      constexpr std::size_t kOccAhead = 16, kClauseAhead = 8;
+      for (std::size_t i = 0; i < vars.size(); ++i) {
+        const Variable& v = vars[i];
+        if (i + kOccAhead < vars.size()) sat_.prefetch_occurrences(vars[i + kOccAhead].id);
+        if (i + kClauseAhead < vars.size()) sat_.prefetch_clauses(vars[i + kClauseAhead].id);
         double ds = 0;
         std::int64_t dh = 0;
-        sat_.single_clause_delta(v.id, clause_weight_, ds, dh);
+        sat_.single_clause_delta(v.id, occurrence_weight_, ds, dh);
         const double p_flip = flip_probability_of(ds, dh);
         cur_[v.id] = sat_.value(v.id) ? 1.0 - p_flip : p_flip;
       }
@@ -154,7 +163,7 @@ class McSatChain final : public Chain {
   }
 
   // Whether every sampling variable is a plain atom (no block, no tie group) occurring only in
-  // single-clause features; fills clause_weight_ when so.
+  // single-clause features; fills occurrence_weight_ when so.
   bool plain_atoms_in_single_clauses(const GroundNetwork& net) {
     std::vector<std::uint8_t> single(net.num_clauses(), 0);
     std::vector<double> weight(net.num_clauses(), 0.0);
@@ -168,7 +177,7 @@ class McSatChain final : public Chain {
     for (const Variable& v : plan_->variables) {
       if (v.is_block || v.is_group || !sat_.only_in(v.id, single)) return false;
     }
-    clause_weight_ = std::move(weight);
+    occurrence_weight_ = sat_.per_occurrence(weight);
     return true;
   }
 
@@ -206,7 +215,9 @@ class McSatChain final : public Chain {
   bool rao_blackwell_;
   bool gibbs_sweep_;
   bool plain_conditionals_ = false;
-  std::vector<double> clause_weight_;  // with plain_conditionals_: weight per clause, -1 hard
+  // With plain_conditionals_: the feature weight of each occurrence's clause (-1: hard), in the
+  // order of SatState's occurrences.
+  std::vector<double> occurrence_weight_;
   std::unique_ptr<WorldState> world_;  // the sample with feature-level counts, for conditionals
   std::vector<MirrorPair> pairs_;
   std::unique_ptr<SliceTies> slice_ties_;

@@ -29,6 +29,14 @@ SatState::SatState(const GroundNetwork& net)
     occ_begin_[a + 1] = occ_begin_[a] + static_cast<std::uint32_t>(per_atom[a].size());
     occ_.insert(occ_.end(), per_atom[a].begin(), per_atom[a].end());
   }
+  pairable_.assign(net.num_atoms(), 0);
+  for (std::size_t a = 0; a < net.num_atoms(); ++a) {
+    const std::size_t degree = occ_begin_[a + 1] - occ_begin_[a];
+    pairable_[a] = net.atom_block(make_id<AtomId>(a)) == GroundNetwork::kNoBlock && degree > 0 &&
+                           degree <= kMaxPairDegree
+                       ? 1
+                       : 0;
+  }
   assign(canonical_state(net));
 }
 
@@ -180,14 +188,12 @@ Move SatState::pair_move(std::uint32_t x, Rng& rng) const {
   // Atoms in many clauses (Smokes(x) with every Friends(x, y)) are left out of pair moves: their
   // deltas are expensive and the barriers pair moves cross are between atoms of small clauses.
   // Also a property of the static structure, so the proposal stays symmetric.
-  constexpr std::size_t kMaxPairDegree = 64;
-  if (net_->atom_block(make_id<AtomId>(x)) != GroundNetwork::kNoBlock) return {};
+  // Both tests are in pairable_ (one byte an atom instead of the block and occurrence tables).
+  if (pairable_[x] == 0) return {};
   auto oc = occ(x);
-  if (oc.empty() || oc.size() > kMaxPairDegree) return {};
   auto lits = net_->clause(oc[rng.below(static_cast<std::uint32_t>(oc.size()))].clause);
   const std::uint32_t y = index(lits[rng.below(static_cast<std::uint32_t>(lits.size()))].atom());
-  if (y == x || net_->atom_block(make_id<AtomId>(y)) != GroundNetwork::kNoBlock) return {};
-  if (occ(y).size() > kMaxPairDegree) return {};
+  if (y == x || pairable_[y] == 0) return {};
   return {x, y};
 }
 

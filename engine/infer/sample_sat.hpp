@@ -75,19 +75,23 @@ class SatState {
 
   /// For an atom whose every feature is a single clause: the change of the satisfied soft
   /// weight (`dscore`) and of the violated hard clauses (`dhard`) that flipping it would make,
-  /// from this state's true-literal counts. `clause_weight` holds each clause's feature weight,
-  /// or -1 for hard ones (soft weights are >= 0). The same sums, in the same order, as
-  /// WorldState::flip_delta, without keeping a WorldState in step.
-  void single_clause_delta(std::uint32_t atom, std::span<const double> clause_weight,
+  /// from this state's true-literal counts. `occurrence_weight` holds, per occurrence (see
+  /// per_occurrence), its clause's feature weight, or -1 for hard ones (soft weights are >= 0):
+  /// read in the order of the occurrences, not at each clause's place (issue 18: cache misses).
+  /// The same sums, in the same order, as WorldState::flip_delta, without keeping a WorldState
+  /// in step.
+  void single_clause_delta(std::uint32_t atom, std::span<const double> occurrence_weight,
                            double& dscore, std::int64_t& dhard) const {
     const bool now = values_[atom] == 0;
     dscore = 0;
     dhard = 0;
-    for (const Occ& o : occ(atom)) {
+    const std::uint32_t first = occ_begin_[atom];
+    for (std::uint32_t k = first; k < occ_begin_[atom + 1]; ++k) {
+      const Occ& o = occ_[k];
       const std::uint32_t before = cs_[o.clause] & ~kActive;
       const std::uint32_t after = before + (now ? o.npos : o.nneg) - (now ? o.nneg : o.npos);
       if ((before > 0) == (after > 0)) continue;
-      const double w = clause_weight[o.clause];
+      const double w = occurrence_weight[k];
       const bool will = after > 0;
       if (w < 0) {
         dhard += will ? -1 : 1;
@@ -95,6 +99,22 @@ class SatState {
         dscore += will ? w : -w;
       }
     }
+  }
+  /// A value per clause laid out per occurrence, as single_clause_delta reads it: entry k is
+  /// per_clause[c] for the clause c of the k-th (atom, clause) occurrence.
+  [[nodiscard]] std::vector<double> per_occurrence(std::span<const double> per_clause) const {
+    std::vector<double> out(occ_.size());
+    for (std::size_t k = 0; k < occ_.size(); ++k) out[k] = per_clause[occ_[k].clause];
+    return out;
+  }
+  /// Asks the cache for the occurrence list of `atom` (a hint; changes nothing).
+  void prefetch_occurrences(std::uint32_t atom) const {
+    __builtin_prefetch(occ_.data() + occ_begin_[atom]);
+  }
+  /// Asks the cache for the states of `atom`'s clauses (a hint; changes nothing). Reads the
+  /// occurrence list, so best some steps after prefetch_occurrences.
+  void prefetch_clauses(std::uint32_t atom) const {
+    for (const Occ& o : occ(atom)) __builtin_prefetch(cs_.data() + o.clause);
   }
   /// True when every clause `atom` occurs in has `single[clause] != 0`.
   [[nodiscard]] bool only_in(std::uint32_t atom, std::span<const std::uint8_t> single) const {
@@ -158,6 +178,11 @@ class SatState {
   }
 
   const GroundNetwork* net_;
+  /// Atoms in more clauses than this are left out of pair moves (see pair_move).
+  static constexpr std::size_t kMaxPairDegree = 64;
+  /// Per atom: 1 when it may take part in a pair move (in no block, in 1 to kMaxPairDegree
+  /// clauses), a property of the static structure.
+  std::vector<std::uint8_t> pairable_;
   std::vector<std::uint32_t> occ_begin_;
   std::vector<Occ> occ_;
   std::vector<std::uint8_t> values_;
