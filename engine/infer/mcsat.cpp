@@ -45,6 +45,13 @@ class McSatChain final : public Chain {
             static_cast<std::uint64_t>(std::ceil(-std::expm1(-feat.weight) * 0x1.0p53)));
       }
     }
+    // Every soft feature one clause (the smokers, most Alchemy models): the slice without
+    // branches (SatState::activate_satisfied_units), the same draws and result.
+    bool units = true;
+    for (const auto& [begin, end] : soft_) units = units && end == begin + 1;
+    if (units) {
+      for (const auto& range : soft_) soft_units_.push_back(range.first);
+    }
     params_.walksat_probability = options.walksat_probability;
     params_.noise = options.walksat_noise;
     params_.temperature = options.temperature;
@@ -77,12 +84,16 @@ class McSatChain final : public Chain {
   void step() override {
     sat_.clear_active();
     for (std::uint32_t f : hard_) sat_.activate_feature(f);
-    for (std::size_t i = 0; i < soft_.size(); ++i) {
-      // Draw first so the random stream does not depend on the state's satisfaction pattern
-      // in an order-sensitive way; then enforce only satisfied features.
-      const auto [begin, end] = soft_[i];
-      if ((rng_.next() >> 11) < select_[i] && sat_.clauses_satisfied(begin, end)) {
-        sat_.activate_clauses(begin, end);
+    if (!soft_units_.empty()) {
+      sat_.activate_satisfied_units(soft_units_, select_, rng_);
+    } else {
+      for (std::size_t i = 0; i < soft_.size(); ++i) {
+        // Draw first so the random stream does not depend on the state's satisfaction pattern
+        // in an order-sensitive way; then enforce only satisfied features.
+        const auto [begin, end] = soft_[i];
+        if ((rng_.next() >> 11) < select_[i] && sat_.clauses_satisfied(begin, end)) {
+          sat_.activate_clauses(begin, end);
+        }
       }
     }
     if (slice_ties_) {
@@ -210,7 +221,8 @@ class McSatChain final : public Chain {
   std::vector<double> cur_;
   std::vector<std::uint32_t> hard_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> soft_;  // clause ranges of soft features
-  std::vector<std::uint64_t> select_;  // per soft feature: ceil((1 - e^{-w}) * 2^53)
+  std::vector<std::uint64_t> select_;      // per soft feature: ceil((1 - e^{-w}) * 2^53)
+  std::vector<std::uint32_t> soft_units_;  // the clause of each soft feature, when all have one
   SampleSatParams params_;
   bool rao_blackwell_;
   bool gibbs_sweep_;

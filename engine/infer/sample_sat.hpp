@@ -69,6 +69,28 @@ class SatState {
       }
     }
   }
+  /// MC-SAT's slice over soft features of one clause each: clause clauses[i] is enforced when
+  /// rng's next draw (shifted right by 11) is below select[i] and the clause is satisfied; one
+  /// draw per clause, in order. The same as activate_clauses on each such clause, without a
+  /// branch on the draws (they are unpredictable: a fifth of step()'s time on smk2000 went to
+  /// mispredicted branches there). The clauses must not be active.
+  void activate_satisfied_units(std::span<const std::uint32_t> clauses,
+                                std::span<const std::uint64_t> select, Rng& rng) {
+    const std::size_t n0 = active_list_.size();
+    active_list_.resize(n0 + clauses.size());
+    std::uint32_t* out = active_list_.data() + n0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < clauses.size(); ++i) {
+      const std::uint32_t c = clauses[i];
+      const std::uint32_t state = cs_[c];
+      const auto take = static_cast<std::uint32_t>((rng.next() >> 11) < select[i]) &
+                        static_cast<std::uint32_t>(state != 0);
+      cs_[c] = state | (take << 31);
+      out[n] = c;
+      n += take;
+    }
+    active_list_.resize(n0 + n);
+  }
   [[nodiscard]] bool active(std::uint32_t c) const { return (cs_[c] & kActive) != 0; }
   /// Flips one atom outside any move (the caller keeps blocks consistent).
   void toggle(std::uint32_t atom) { flip(atom); }
