@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "fmt/format.h"
 
@@ -63,6 +64,15 @@ std::string table(const std::vector<std::pair<std::string, std::string>>& rows,
   return out;
 }
 
+/// Appends a member without looking for one of the same name first, as operator[] on an
+/// ordered_json object does (it compares with every member: writing the 217,000 marginals of
+/// 128,000 synthetic smokers took two minutes; issue 18). For names known to be distinct, as the
+/// reported atoms' are.
+void append_member(nlohmann::ordered_json& object, const std::string& name,
+                   nlohmann::ordered_json value) {
+  object.get_ref<nlohmann::ordered_json::object_t&>().emplace_back(name, std::move(value));
+}
+
 }  // namespace
 
 std::string format_marginals(const std::vector<ReportedAtom>& atoms,
@@ -71,7 +81,7 @@ std::string format_marginals(const std::vector<ReportedAtom>& atoms,
   auto prob = [&](const ReportedAtom& a) { return result.marginals[a.atom]; };
   if (format == "json") {
     nlohmann::ordered_json marg = nlohmann::ordered_json::object();
-    for (const ReportedAtom& a : atoms) marg[a.name] = prob(a);
+    for (const ReportedAtom& a : atoms) append_member(marg, a.name, prob(a));
     nlohmann::ordered_json j;
     j["method"] = result.method;
     j["marginals"] = marg;
@@ -94,10 +104,11 @@ std::string format_marginals(const std::vector<ReportedAtom>& atoms,
       nlohmann::ordered_json diag = nlohmann::ordered_json::object();
       for (const engine::AtomDiagnostics& d : result.diagnostics) {
         if (d.atom >= name_of.size() || name_of[d.atom] == nullptr) continue;
-        diag[*name_of[d.atom]] = {{"rhat", number_or_null(d.rhat)},
-                                  {"ess", number_or_null(d.ess)},
-                                  {"std_error", number_or_null(d.std_error)},
-                                  {"ok", d.ok}};
+        append_member(diag, *name_of[d.atom],
+                      {{"rhat", number_or_null(d.rhat)},
+                       {"ess", number_or_null(d.ess)},
+                       {"std_error", number_or_null(d.std_error)},
+                       {"ok", d.ok}});
       }
       j["diagnostics"] = diag;
     }
@@ -187,7 +198,7 @@ std::string format_map(const std::vector<ReportedAtom>& atoms, const engine::Map
   auto value = [&](const ReportedAtom& a) { return result.state[a.atom] != 0; };
   if (format == "json") {
     nlohmann::ordered_json state = nlohmann::ordered_json::object();
-    for (const ReportedAtom& a : atoms) state[a.name] = value(a);
+    for (const ReportedAtom& a : atoms) append_member(state, a.name, value(a));
     nlohmann::ordered_json j;
     j["method"] = "map";
     j["state"] = state;
