@@ -45,6 +45,13 @@ class McSatChain final : public Chain {
             static_cast<std::uint64_t>(std::ceil(-std::expm1(-feat.weight) * 0x1.0p53)));
       }
     }
+    // Every soft feature one clause (the smokers, most Alchemy models): the slice without
+    // branches (SatState::activate_satisfied_units), the same draws and result.
+    bool units = true;
+    for (const auto& [begin, end] : soft_) units = units && end == begin + 1;
+    if (units) {
+      for (const auto& range : soft_) soft_units_.push_back(range.first);
+    }
     params_.walksat_probability = options.walksat_probability;
     params_.noise = options.walksat_noise;
     params_.temperature = options.temperature;
@@ -77,12 +84,16 @@ class McSatChain final : public Chain {
   void step() override {
     sat_.clear_active();
     for (std::uint32_t f : hard_) sat_.activate_feature(f);
-    for (std::size_t i = 0; i < soft_.size(); ++i) {
-      // Draw first so the random stream does not depend on the state's satisfaction pattern
-      // in an order-sensitive way; then enforce only satisfied features.
-      const auto [begin, end] = soft_[i];
-      if ((rng_.next() >> 11) < select_[i] && sat_.clauses_satisfied(begin, end)) {
-        sat_.activate_clauses(begin, end);
+    if (!soft_units_.empty()) {
+      sat_.activate_satisfied_units(soft_units_, select_, rng_);
+    } else {
+      for (std::size_t i = 0; i < soft_.size(); ++i) {
+        // Draw first so the random stream does not depend on the state's satisfaction pattern
+        // in an order-sensitive way; then enforce only satisfied features.
+        const auto [begin, end] = soft_[i];
+        if ((rng_.next() >> 11) < select_[i] && sat_.clauses_satisfied(begin, end)) {
+          sat_.activate_clauses(begin, end);
+        }
       }
     }
     if (slice_ties_) {
@@ -98,10 +109,19 @@ class McSatChain final : public Chain {
     if (plain_conditionals_) {
       // Every variable an atom whose features are single clauses: the conditionals come
       // straight from the SampleSAT state (the same values as through a WorldState).
-      for (const Variable& v : plan_->variables) {
+      // The variables in order, each reading its clauses' states at random places: the
+      // occurrence lists are asked for 16 variables ahead and the clause states 8 ahead, so
+      // that the reads overlap (issue 18: a sample's cost per clause grew with the network as
+      // the clause states left the caches).
+      const std::span<const Variable> vars = plan_->variables;
+      constexpr std::size_t kOccAhead = 16, kClauseAhead = 8;
+      for (std::size_t i = 0; i < vars.size(); ++i) {
+        const Variable& v = vars[i];
+        if (i + kOccAhead < vars.size()) sat_.prefetch_occurrences(vars[i + kOccAhead].id);
+        if (i + kClauseAhead < vars.size()) sat_.prefetch_clauses(vars[i + kClauseAhead].id);
         double ds = 0;
         std::int64_t dh = 0;
-        sat_.single_clause_delta(v.id, clause_weight_, ds, dh);
+        sat_.single_clause_delta(v.id, occurrence_weight_, ds, dh);
         const double p_flip = flip_probability_of(ds, dh);
         cur_[v.id] = sat_.value(v.id) ? 1.0 - p_flip : p_flip;
       }
@@ -154,7 +174,7 @@ class McSatChain final : public Chain {
   }
 
   // Whether every sampling variable is a plain atom (no block, no tie group) occurring only in
-  // single-clause features; fills clause_weight_ when so.
+  // single-clause features; fills occurrence_weight_ when so.
   bool plain_atoms_in_single_clauses(const GroundNetwork& net) {
     std::vector<std::uint8_t> single(net.num_clauses(), 0);
     std::vector<double> weight(net.num_clauses(), 0.0);
@@ -168,7 +188,7 @@ class McSatChain final : public Chain {
     for (const Variable& v : plan_->variables) {
       if (v.is_block || v.is_group || !sat_.only_in(v.id, single)) return false;
     }
-    clause_weight_ = std::move(weight);
+    occurrence_weight_ = sat_.per_occurrence(weight);
     return true;
   }
 
@@ -201,12 +221,15 @@ class McSatChain final : public Chain {
   std::vector<double> cur_;
   std::vector<std::uint32_t> hard_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> soft_;  // clause ranges of soft features
-  std::vector<std::uint64_t> select_;  // per soft feature: ceil((1 - e^{-w}) * 2^53)
+  std::vector<std::uint64_t> select_;      // per soft feature: ceil((1 - e^{-w}) * 2^53)
+  std::vector<std::uint32_t> soft_units_;  // the clause of each soft feature, when all have one
   SampleSatParams params_;
   bool rao_blackwell_;
   bool gibbs_sweep_;
   bool plain_conditionals_ = false;
-  std::vector<double> clause_weight_;  // with plain_conditionals_: weight per clause, -1 hard
+  // With plain_conditionals_: the feature weight of each occurrence's clause (-1: hard), in the
+  // order of SatState's occurrences.
+  std::vector<double> occurrence_weight_;
   std::unique_ptr<WorldState> world_;  // the sample with feature-level counts, for conditionals
   std::vector<MirrorPair> pairs_;
   std::unique_ptr<SliceTies> slice_ties_;
