@@ -28,14 +28,17 @@ bool load_evidence(GroundRun& run, std::vector<std::pair<PredId, std::uint64_t>>
       continue;
     }
     std::uint32_t state = kStateUnknown;
-    std::optional<double> prob = ea.soft_probability;
+    // A soft probability as a plain flag and value (GCC 12 warns that a copied optional<double>
+    // "may be used uninitialized" once this is inlined).
+    bool soft_atom = ea.soft_probability.has_value();
+    const double prob = ea.soft_probability.value_or(0.0);
     if (ea.truth == EvidenceAtom::Truth::True) state = kStateTrue;
     if (ea.truth == EvidenceAtom::Truth::False) state = kStateFalse;
-    if (prob) {
+    if (soft_atom) {
       // Probabilities 0 and 1 are hard evidence: log(p / (1 - p)) would be infinite.
-      if (*prob >= 1.0) state = kStateTrue;
-      if (*prob <= 0.0) state = kStateFalse;
-      if (state != kStateUnknown) prob.reset();
+      if (prob >= 1.0) state = kStateTrue;
+      if (prob <= 0.0) state = kStateFalse;
+      if (state != kStateUnknown) soft_atom = false;
     }
     // Stored already: the table holds a state other than the default for it.
     if (run.table.get(p, key) != kStateDefault) {
@@ -50,9 +53,9 @@ bool load_evidence(GroundRun& run, std::vector<std::pair<PredId, std::uint64_t>>
     run.table.set(p, key, state);
     run.table.add_explicit(p, key);
     if (state != kStateUnknown) ++run.fixed_count[index(p)];
-    if (prob) {
+    if (soft_atom) {
       soft.emplace_back(p, key);
-      soft_p.push_back(*prob);
+      soft_p.push_back(prob);
     }
   }
   return ok;
