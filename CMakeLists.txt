@@ -11,7 +11,7 @@ option(KSMC_BUILD_TESTS "Build the tests" ${KSMC_TOP_LEVEL})
 option(KSMC_BUILD_BENCH "Build the benchmarks" ${KSMC_TOP_LEVEL})
 option(KSMC_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(KSMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(KSMC_UNITY_BUILD "Compile the heaviest libraries as one translation unit each" ON)
+option(KSMC_UNITY_BUILD "Compile each of ksmc's libraries as one translation unit" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
@@ -47,8 +47,8 @@ endfunction()
 # One translation unit for a whole library (CMake's unity build), where the files share heavy
 # header-only code (CLI11, nlohmann/json, Eigen): its inline functions and templates are then
 # compiled once per library instead of once per file, which halves a fresh build's CPU time
-# (docs/startup.md "Build time"). A change to one file recompiles the library's one unit; developers who prefer
-# per-file rebuilds configure with -DKSMC_UNITY_BUILD=OFF.
+# (docs/startup.md "Build time"). A change to one file recompiles the library's one unit;
+# developers who prefer per-file rebuilds configure with -DKSMC_UNITY_BUILD=OFF.
 function(ksmc_unity_build target)
   if(KSMC_UNITY_BUILD)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
