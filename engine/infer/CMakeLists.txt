@@ -21,6 +21,9 @@ add_library(ksmc_infer
 )
 ksmc_target_defaults(ksmc_infer)
 ksmc_unity_build(ksmc_infer)
+# The samplers' inner loops at -O3 (vectorised and unrolled loops): 1,000 MC-SAT samples of smk2000
+# take about 19 % less time than at -O2, with the same results (bench/RESULTS.md, session 6).
+target_compile_options(ksmc_infer PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
 target_link_libraries(ksmc_infer PUBLIC ksmc_ground Threads::Threads)
 # Exact MAP as an integer program: GLPK (Debian libglpk-dev).
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)

@@ -1,8 +1,10 @@
 #include "engine/infer/exact_component.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "engine/infer/inference.hpp"
@@ -120,9 +122,15 @@ double enumerate_component(WorldState& state, std::size_t c, std::uint32_t max_b
   };
 
   // Knuth's Algorithm H (loopless reflected mixed-radix Gray code).
+  // Every digit at least doubles the work, so no caller enumerates 64 of them: the digits' state
+  // fits in fixed arrays.
+  constexpr std::size_t kMaxDigits = 64;
   const std::size_t n = gray.size();
-  std::vector<std::uint32_t> a(n, 0), f(n + 1);
-  std::vector<int> o(n, 1);
+  if (n > kMaxDigits) throw std::logic_error("exact enumeration: more than 64 digits");
+  std::array<std::uint32_t, kMaxDigits> a{};
+  std::array<std::uint32_t, kMaxDigits + 1> f{};
+  std::array<int, kMaxDigits> o{};
+  o.fill(1);
   for (std::size_t j = 0; j <= n; ++j) f[j] = static_cast<std::uint32_t>(j);
   for (;;) {
     visit();
