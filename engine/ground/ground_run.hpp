@@ -11,36 +11,31 @@
 #include "engine/ground/grounder.hpp"
 #include "engine/ground/network_builder.hpp"
 #include "engine/ground/stop_poll.hpp"
+#include "engine/model/position_index.hpp"
 
 namespace ksmc::engine::detail {
 
-/// The evidence atoms by (predicate, key): open addressing with linear probing over indices
-/// into the database's atoms, at most half full (8 bytes an atom instead of a hash-map node of
-/// about 40; issue 18, memory per ground clause). An atom's key is recomputed when probed.
+/// The evidence atoms by (predicate, key): positions into the database's atoms (a
+/// PositionIndex, instead of a hash-map node of about 40 bytes an atom; issue 18). An atom's key
+/// is recomputed when probed.
 class EvidenceIndex {
  public:
-  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-  EvidenceIndex(const ModelAtoms& atoms, const Database& db) : atoms_(&atoms), db_(&db) {
-    std::size_t n = 16;
-    while (n < 2 * db.atoms.size()) n *= 2;
-    slots_.assign(n, kNone);
-  }
+  static constexpr std::uint32_t kNone = PositionIndex::kNone;
+  EvidenceIndex(const ModelAtoms& atoms, const Database& db)
+      : atoms_(&atoms), db_(&db), slots_(db.atoms.size()) {}
   /// Index of the stored evidence atom p(key), or kNone.
   [[nodiscard]] std::uint32_t find(PredId p, std::uint64_t key) const {
-    const std::size_t mask = slots_.size() - 1;
-    for (std::size_t s = hash(p, key) & mask;; s = (s + 1) & mask) {
-      const std::uint32_t i = slots_[s];
-      if (i == kNone) return kNone;
+    return slots_.find(hash(p, key), [&](std::uint32_t i) {
       const EvidenceAtom& a = db_->atoms[i];
-      if (a.pred == p && atoms_->key(p, a.args) == key) return i;
-    }
+      return a.pred == p && atoms_->key(p, a.args) == key;
+    });
   }
-  /// Stores db.atoms[i] as p(key) (not stored yet; at most db.atoms.size() atoms are).
+  /// Stores db.atoms[i] as p(key) (not stored yet).
   void insert(PredId p, std::uint64_t key, std::uint32_t i) {
-    const std::size_t mask = slots_.size() - 1;
-    std::size_t s = hash(p, key) & mask;
-    while (slots_[s] != kNone) s = (s + 1) & mask;
-    slots_[s] = i;
+    slots_.insert(hash(p, key), i, [this](std::uint32_t j) {
+      const EvidenceAtom& a = db_->atoms[j];
+      return hash(a.pred, atoms_->key(a.pred, a.args));
+    });
   }
 
  private:
@@ -50,7 +45,7 @@ class EvidenceIndex {
   }
   const ModelAtoms* atoms_;
   const Database* db_;
-  std::vector<std::uint32_t> slots_;
+  PositionIndex slots_;
 };
 
 struct GroundRun {

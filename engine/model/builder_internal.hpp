@@ -11,6 +11,7 @@
 
 #include "engine/model/builder.hpp"
 #include "engine/model/model.hpp"
+#include "engine/model/position_index.hpp"
 #include "grammar/ast.hpp"
 #include "grammar/diagnostics.hpp"
 #include "grammar/numeric_expr.hpp"
@@ -188,18 +189,16 @@ class DatabaseBuilder {
   [[nodiscard]] std::uint32_t find(const EvidenceAtom& a) const;
   /// Records out_.atoms[i] in the index (after find() found none like it).
   void remember(std::uint32_t i);
-  static constexpr std::uint32_t kNoAtom = 0xFFFFFFFFu;
+  static constexpr std::uint32_t kNoAtom = PositionIndex::kNone;
 
   BuildContext* ctx_;
   Database out_;
   bool ok_ = true;
   /// Per predicate: seen with anything other than a hard false atom?
   std::vector<bool> only_false_, seen_;
-  /// out_.atoms by (predicate, arguments), for contradictions: open addressing with linear
-  /// probing over indices into out_.atoms (kNoAtom: empty), at most half full. 4 bytes a slot
-  /// instead of a hash-map node holding a copy of every atom's arguments (about 100 bytes an
-  /// atom; issue 18, memory per ground clause).
-  std::vector<std::uint32_t> slots_;
+  /// out_.atoms by (predicate, arguments), for contradictions: 4 bytes a slot instead of a
+  /// hash-map node holding a copy of every atom's arguments (about 100 bytes an atom; issue 18).
+  PositionIndex slots_;
 };
 
 /// One whole evidence database; nullopt when it had errors.

@@ -97,34 +97,21 @@ DatabaseBuilder::DatabaseBuilder(BuildContext& ctx, SourceLoc loc, std::size_t e
       seen_(ctx.model.predicates.size(), false) {
   out_.loc = loc;
   out_.atoms.reserve(expected_atoms);
-  std::size_t slots = 16;
-  while (slots < 2 * expected_atoms) slots *= 2;
-  slots_.assign(slots, kNoAtom);
+  slots_ = PositionIndex(expected_atoms);
 }
 
 std::uint32_t DatabaseBuilder::find(const EvidenceAtom& a) const {
-  const std::size_t mask = slots_.size() - 1;
-  for (std::size_t s = atom_hash(a.pred, a.args) & mask;; s = (s + 1) & mask) {
-    const std::uint32_t i = slots_[s];
-    if (i == kNoAtom) return kNoAtom;
+  return slots_.find(atom_hash(a.pred, a.args), [&](std::uint32_t i) {
     const EvidenceAtom& b = out_.atoms[i];
-    if (b.pred == a.pred && b.args == a.args) return i;
-  }
+    return b.pred == a.pred && b.args == a.args;
+  });
 }
 
 void DatabaseBuilder::remember(std::uint32_t i) {
-  if (2 * (out_.atoms.size() + 1) > slots_.size()) {
-    std::vector<std::uint32_t> old(2 * slots_.size(), kNoAtom);
-    old.swap(slots_);
-    for (std::uint32_t j : old) {
-      if (j != kNoAtom) remember(j);
-    }
-  }
-  const std::size_t mask = slots_.size() - 1;
-  const EvidenceAtom& a = out_.atoms[i];
-  std::size_t s = atom_hash(a.pred, a.args) & mask;
-  while (slots_[s] != kNoAtom) s = (s + 1) & mask;
-  slots_[s] = i;
+  const auto hash_of = [this](std::uint32_t j) {
+    return atom_hash(out_.atoms[j].pred, out_.atoms[j].args);
+  };
+  slots_.insert(hash_of(i), i, hash_of);
 }
 
 std::optional<Database> DatabaseBuilder::finish() {
@@ -132,7 +119,7 @@ std::optional<Database> DatabaseBuilder::finish() {
   for (std::size_t p = 0; p < seen_.size(); ++p) {
     if (seen_[p] && only_false_[p]) out_.declared_closed.push_back(make_id<PredId>(p));
   }
-  std::vector<std::uint32_t>().swap(slots_);
+  slots_.release();
   if (!check_mutex(ctx, out_)) ok_ = false;
   ++ctx.databases_built;
   if (!ok_) return std::nullopt;
