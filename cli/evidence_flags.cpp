@@ -92,6 +92,20 @@ void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
                  "Stop the chain when the best state has not improved in this many sweeps (0: "
                  "off)")
       ->capture_default_str();
+  cmd.add_option("--snap-rate", o.ddmcmc.snap_rate,
+                 "Probability that a per-object move is a ray snap: the object slid along its "
+                 "line of sight onto the first support surface, accepted by Metropolis-Hastings "
+                 "(0: off)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd.add_option("--snap-sigma", o.ddmcmc.snap_sigma_m,
+                 "Ray snap: spread around the rest position, metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd.add_option("--snap-weight", o.ddmcmc.snap_weight,
+                 "Ray snap: the proposal's weight on the rest position (the rest on the fit)")
+      ->check(CLI::Range(0.001, 1.0))
+      ->capture_default_str();
   cmd.add_option("--prior-exact-atoms", o.prior.exact.max_component_atoms,
                  "Prior: enumerate when every component has at most this many atoms (1..40), "
                  "else variable elimination")
@@ -118,6 +132,17 @@ void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
       ->capture_default_str();
   cmd.add_option("--pose-prior-trans", o.likelihood.pose_prior_trans_m,
                  "Pose prior sigma (translation error of the estimate, per axis), metres")
+      ->capture_default_str();
+  cmd.add_option("--pose-prior-depth", o.likelihood.pose_prior_depth_m,
+                 "Pose prior sigma along the line of sight (the camera's ray through the "
+                 "estimate), metres; 0: --pose-prior-trans (isotropic)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--pose-prior-depth-dof", o.likelihood.pose_prior_depth_dof,
+                 "Pose prior along the line of sight: a Student-t with this many degrees of "
+                 "freedom (same curvature at the estimate as the Gaussian, heavy tails); 0: the "
+                 "Gaussian")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd.add_option("--pose-prior-broad", o.likelihood.pose_prior_broad_fraction,
                  "Heavy-tailed pose prior: weight of a broad Gaussian component (sigmas times "

@@ -5,7 +5,8 @@
 #   scripts/make_hard_sets.sh [OUT] [COUNT]
 # Each kind is written three times: dev/<kind> (seed 1, the set tuned on), held_out/<kind> (seed
 # 1001, kept for the final measurement only) and final/<kind> (seed 3001, first run in session 6
-# after held_out had been looked at: a clean held-out figure). COUNT scenes a set (default 20; 10 for the 15- and
+# after held_out had been looked at: a clean held-out figure). tune/<kind> (seed 4001, added in
+# session 7) is a second set to tune on. COUNT scenes a set (default 20; 10 for the 15- and
 # 30-object sets). Existing sets are left as they are.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -36,12 +37,13 @@ declare -A kinds=(
                --hidden-under-stack --lean-probability 0.5 --aframe-probability 0.3
                --min-objects 28 --max-objects 30"
 )
-mkdir -p "$out/dev" "$out/held_out" "$out/final"
+mkdir -p "$out/dev" "$out/held_out" "$out/final" "$out/tune"
 for kind in fig1 towers boards objects15 objects30; do
-  for part in dev held_out final; do
+  for part in dev held_out final tune; do
     seed=1
     [ "$part" = held_out ] && seed=1001
     [ "$part" = final ] && seed=3001
+    [ "$part" = tune ] && seed=4001
     dir="$out/$part/$kind"
     if [ -d "$dir" ] && [ -n "$(ls -A "$dir")" ]; then
       echo "$dir: exists, kept"

@@ -10,6 +10,7 @@ add_library(ksmc_scene_analysis
   evidence_key.cpp
   ddmcmc.cpp
   ddmcmc_moves.cpp
+  ray_snap.cpp
   marginals.cpp
   scene_graph.cpp
   soft_evidence.cpp

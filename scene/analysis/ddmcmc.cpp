@@ -14,6 +14,7 @@
 #include "scene/analysis/pnp.hpp"
 #include "scene/analysis/pose_delta.hpp"
 #include "scene/analysis/pose_uncertainty.hpp"
+#include "scene/analysis/ray_snap.hpp"
 #include "scene/model/box.hpp"
 
 namespace ksmc::scene {
@@ -159,6 +160,10 @@ std::string DdmcmcOptions::validate() const {
   if (!(data_driven_fraction >= 0 && data_driven_fraction <= 1))
     return "data_driven_fraction: must be in [0, 1]";
   if (!(hypothesis_rate >= 0 && hypothesis_rate <= 1)) return "hypothesis_rate: must be in [0, 1]";
+  if (!(snap_rate >= 0 && snap_rate <= 1)) return "snap_rate: must be in [0, 1]";
+  if (!(snap_sigma_m > 0) || !std::isfinite(snap_sigma_m))
+    return "snap_sigma_m: must be a positive number";
+  if (!(snap_weight > 0 && snap_weight <= 1)) return "snap_weight: must be in (0, 1]";
   return {};
 }
 
@@ -223,6 +228,23 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
       if (laplace[i]) weak[i] = weak_direction(*laplace[i]);
     }
   const HypothesisJumps jumps(scene, likelihood, options.noise_scale);
+  std::optional<RaySnaps> snaps;
+  if (options.snap_rate > 0) {
+    // Centred on each object's data-driven fit with its Laplace sigma along the ray; objects
+    // without a fit on their estimate with the proposal sigma.
+    std::vector<Pose> fits;
+    std::vector<Eigen::Matrix3d> cov;
+    for (std::size_t i = 0; i < n_obj; ++i) {
+      const auto& o = scene.objects[i];
+      std::optional<Eigen::Matrix<double, 6, 6>> L = laplace[i];
+      if (pnp[i] && !L) L = laplace_factor(likelihood, i, *pnp[i]);
+      fits.push_back(pnp[i] && L ? *pnp[i] : o.pose_table);
+      cov.push_back(L ? Eigen::Matrix3d((*L * L->transpose()).bottomRightCorner<3, 3>())
+                      : Eigen::Matrix3d(Eigen::Matrix3d::Identity() * o.proposal.trans_m *
+                                        o.proposal.trans_m));
+    }
+    snaps.emplace(scene, fits, cov, options.snap_sigma_m, options.snap_weight);
+  }
   const auto n_data_driven =
       static_cast<std::uint32_t>(std::lround(options.data_driven_fraction * options.candidates));
 
@@ -259,14 +281,29 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
     const bool offer_pnp = first_sweep || u_pnp < options.pnp_rate;
     // A data-driven jump to a hypothesis (ddmcmc_moves.hpp); log q(current) - log q(proposal).
     double jump_log_q_ratio = 0;
-    if (options.moves == MoveMode::PerObject && jumps.has(t % n_obj) &&
-        uniform(rng) < options.hypothesis_rate) {
+    const bool jump = options.moves == MoveMode::PerObject && jumps.has(t % n_obj) &&
+                      uniform(rng) < options.hypothesis_rate;
+    std::optional<RaySnapProposal> snap;
+    if (!jump && snaps && snaps->has(t % n_obj) && uniform(rng) < options.snap_rate)
+      snap = snaps->propose(current.poses, t % n_obj, rng);
+    if (jump) {
       const std::size_t i = t % n_obj;
       step.object = static_cast<int>(i);
       step.hypothesis_jump = true;
       std::vector<Pose> c = current.poses;
       c[i] = jumps.propose(i, rng);
       jump_log_q_ratio = jumps.log_density(i, current.poses[i]) - jumps.log_density(i, c[i]);
+      const double ll = likelihood.object_log_likelihood(i, c[i]);
+      cand_object_ll.push_back(ll);
+      log_w.push_back(total_ll - object_ll[i] + ll);
+      cand_poses.push_back(std::move(c));
+    } else if (snap) {
+      const std::size_t i = t % n_obj;
+      step.object = static_cast<int>(i);
+      step.ray_snap = true;
+      std::vector<Pose> c = current.poses;
+      c[i] = snap->pose;
+      jump_log_q_ratio = snap->log_q_ratio;
       const double ll = likelihood.object_log_likelihood(i, c[i]);
       cand_object_ll.push_back(ll);
       log_w.push_back(total_ll - object_ll[i] + ll);
@@ -355,7 +392,7 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
     // prior caches by evidence, so the candidates of one move mostly share a few evaluations).
     std::vector<PriorEvaluation> cand_prior;
     const std::vector<double> cand_ll = log_w;  // total log-likelihood of each candidate
-    if (options.posterior_weights && !step.hypothesis_jump) {
+    if (options.posterior_weights && !step.hypothesis_jump && !step.ray_snap) {
       t0 = Clock::now();
       cand_prior.reserve(cand_poses.size());
       for (std::size_t k = 0; k < cand_poses.size(); ++k) {
@@ -379,7 +416,7 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
     const std::string key = evidence_key(pe.evidence);
     step.evidence_changed = key != current_key;
     step.log_acceptance =
-        step.hypothesis_jump
+        step.hypothesis_jump || step.ray_snap
             ? jump_log_acceptance(current.log_posterior(), proposal_ll + pe.log_prior, 0.0,
                                   -jump_log_q_ratio)
             : log_acceptance_ratio(

@@ -82,6 +82,16 @@ struct DdmcmcOptions {
   /// density enters the MH ratio). Default 0.2. Objects without hypotheses draw nothing for it,
   /// so their chains are those of earlier versions.
   double hypothesis_rate = 0.2;
+  /// Probability that a per-object move (not a hypothesis jump) is a ray snap instead
+  /// (scene/analysis/ray_snap.hpp: object i moved along its line of sight to where it rests on
+  /// the first support surface, a Metropolis-within-Gibbs update whose proposal density enters
+  /// the MH ratio). 0 (the library's default): off, the chain draws nothing for it.
+  double snap_rate = 0;
+  /// The ray snap's spread around the rest position, metres. Default 1 mm.
+  double snap_sigma_m = 0.001;
+  /// The ray snap proposal's weight on the rest position (the rest on the object's fit).
+  /// Default 0.5.
+  double snap_weight = 0.5;
   /// Weight of a candidate, for choosing the proposal and in the Q terms of the MH ratio. false
   /// (the paper): its likelihood p(D|e). true: its posterior p(D|e) p(M(e)), the likelihood times
   /// the prior of the candidate's scene graph, so that among candidates the keypoints hardly tell
@@ -107,6 +117,7 @@ struct DdmcmcStep {
   int object = -1;               ///< moved object index, -1 for a joint move
   bool pnp_best = false;         ///< the proposal was the PnP candidate
   bool hypothesis_jump = false;  ///< the move was a jump to a hypothesis (ddmcmc_moves.hpp)
+  bool ray_snap = false;         ///< the move was a ray snap (ray_snap.hpp)
   double proposal_log_likelihood = 0;
   double proposal_log_prior = 0;
   double log_acceptance = 0;  ///< log of the MH ratio (before min(1, .))

@@ -28,11 +28,10 @@ Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
   return 2 * std::atan2(s, q.w()) / s * q.vec();
 }
 
-/// The pose prior's exponent: -(angle^2 / (2 sr^2) + |dt|^2 / (2 st^2)).
-double pose_exponent(const Pose& anchor, const Pose& pose, double sr, double st) {
+/// The rotation part of the pose prior's exponent: -angle^2 / (2 sr^2).
+double rotation_exponent(const Pose& anchor, const Pose& pose, double sr) {
   const double angle = rotation_vector(anchor.linear().transpose() * pose.linear()).norm();
-  const double dt2 = (pose.translation() - anchor.translation()).squaredNorm();
-  return -angle * angle / (2 * sr * sr) - dt2 / (2 * st * st);
+  return -angle * angle / (2 * sr * sr);
 }
 
 }  // namespace
@@ -62,6 +61,10 @@ std::string LikelihoodOptions::validate() const {
     return "pose_prior_rot_rad: must be a positive number";
   if (!(pose_prior_trans_m > 0) || !std::isfinite(pose_prior_trans_m))
     return "pose_prior_trans_m: must be a positive number";
+  if (!(pose_prior_depth_m >= 0) || !std::isfinite(pose_prior_depth_m))
+    return "pose_prior_depth_m: must be a number >= 0 (0: pose_prior_trans_m)";
+  if (!(pose_prior_depth_dof >= 0) || !std::isfinite(pose_prior_depth_dof))
+    return "pose_prior_depth_dof: must be a number >= 0 (0: Gaussian)";
   if (!(pose_prior_broad_fraction >= 0 && pose_prior_broad_fraction < 1))
     return "pose_prior_broad_fraction: must be in [0, 1)";
   if (!(pose_prior_broad_scale >= 1) || !std::isfinite(pose_prior_broad_scale))
@@ -97,8 +100,27 @@ Likelihood::Likelihood(const Scene& scene, const LikelihoodOptions& options)
   }
   if (scene.depth) T_depth_table_ = cameras_.at(scene.depth->camera).T_camera_table;
   const double sr = options.pose_prior_rot_rad, st = options.pose_prior_trans_m;
+  depth_sigma_m_ = options.pose_prior_depth_m > 0 ? options.pose_prior_depth_m : st;
+  isotropic_pose_ = depth_sigma_m_ == st && options.pose_prior_depth_dof == 0;
   log_norm_pose_ = -3 * std::log(sr * std::sqrt(2 * std::numbers::pi)) -
-                   3 * std::log(st * std::sqrt(2 * std::numbers::pi));
+                   2 * std::log(st * std::sqrt(2 * std::numbers::pi));
+  if (isotropic_pose_) {
+    // The earlier expression exactly, so that the default chains stay bit for bit.
+    log_norm_pose_ = -3 * std::log(sr * std::sqrt(2 * std::numbers::pi)) -
+                     3 * std::log(st * std::sqrt(2 * std::numbers::pi));
+  } else if (const double nu = options.pose_prior_depth_dof; nu > 0) {
+    // Student-t of scale s along the ray; s^2 = sigma^2 (nu + 1) / nu matches the Gaussian's
+    // curvature at 0.
+    depth_t_scale_m_ = depth_sigma_m_ * std::sqrt((nu + 1) / nu);
+    log_norm_pose_ += std::lgamma((nu + 1) / 2) - std::lgamma(nu / 2) -
+                      0.5 * std::log(nu * std::numbers::pi) - std::log(depth_t_scale_m_);
+  } else {
+    log_norm_pose_ -= std::log(depth_sigma_m_ * std::sqrt(2 * std::numbers::pi));
+  }
+  // The first camera's centre in the table frame (the origin of every line of sight).
+  const Eigen::Vector3d eye =
+      scene.has_camera ? Eigen::Vector3d(cameras_.front().T_camera_table.inverse().translation())
+                       : Eigen::Vector3d(0, 0, 1);
   if (options.pose_prior_broad_fraction > 0) {
     log_narrow_ = std::log1p(-options.pose_prior_broad_fraction);
     log_broad_ =
@@ -155,16 +177,41 @@ Likelihood::Likelihood(const Scene& scene, const LikelihoodOptions& options)
     for (const auto& h : o.hypotheses)
       term.anchors.push_back({h.pose_table, all_scored ? *h.score : 1.0});
     for (const auto& a : term.anchors) total += a.log_weight;
-    for (auto& a : term.anchors)
+    for (auto& a : term.anchors) {
       a.log_weight = total > 0 ? std::log(a.log_weight / total)
                                : -std::log(static_cast<double>(term.anchors.size()));
+      const Eigen::Vector3d ray = a.pose.translation() - eye;
+      if (ray.norm() > 1e-9) a.line_of_sight = ray.normalized();
+    }
     objects_.push_back(std::move(term));
   }
 }
 
-double Likelihood::anchor_term(const Pose& anchor, const Pose& pose_table) const {
+Eigen::Vector3d Likelihood::whitened_translation(const Anchor& anchor,
+                                                 const Pose& pose_table) const {
+  const Eigen::Vector3d d = pose_table.translation() - anchor.pose.translation();
+  const double st = options_.pose_prior_trans_m;
+  if (isotropic_pose_) return d / st;
+  const Eigen::Vector3d& v = anchor.line_of_sight;
+  const double along = v.dot(d);
+  // Across the ray d / st; along it z with z^2 / 2 the term's cost: along / sigma (Gaussian), or
+  // sign(x) sqrt((nu + 1) log(1 + x^2 / nu)) with x = along / s (Student-t).
+  double z = along / depth_sigma_m_;
+  if (const double nu = options_.pose_prior_depth_dof; nu > 0) {
+    const double x = along / depth_t_scale_m_;
+    z = std::copysign(std::sqrt((nu + 1) * std::log1p(x * x / nu)), x);
+  }
+  return (d - along * v) / st + z * v;
+}
+
+double Likelihood::anchor_term(const Anchor& anchor, const Pose& pose_table) const {
+  const double sr = options_.pose_prior_rot_rad, st = options_.pose_prior_trans_m;
   const double e =
-      pose_exponent(anchor, pose_table, options_.pose_prior_rot_rad, options_.pose_prior_trans_m);
+      isotropic_pose_
+          ? rotation_exponent(anchor.pose, pose_table, sr) -
+                (pose_table.translation() - anchor.pose.translation()).squaredNorm() / (2 * st * st)
+          : rotation_exponent(anchor.pose, pose_table, sr) -
+                0.5 * whitened_translation(anchor, pose_table).squaredNorm();
   if (options_.pose_prior_broad_fraction <= 0) return log_norm_pose_ + e;
   const double s = options_.pose_prior_broad_scale;
   return log_norm_pose_ + log_add(log_narrow_ + e, log_broad_ + e / (s * s));
@@ -172,8 +219,7 @@ double Likelihood::anchor_term(const Pose& anchor, const Pose& pose_table) const
 
 double Likelihood::pose_prior(const ObjectTerm& o, const Pose& pose_table) const {
   double out = -kInf;
-  for (const Anchor& a : o.anchors)
-    out = log_add(out, a.log_weight + anchor_term(a.pose, pose_table));
+  for (const Anchor& a : o.anchors) out = log_add(out, a.log_weight + anchor_term(a, pose_table));
   return out;
 }
 
@@ -182,7 +228,7 @@ const Likelihood::Anchor& Likelihood::nearest_anchor(const ObjectTerm& o,
   const Anchor* best = &o.anchors.front();
   double best_v = -kInf;
   for (const Anchor& a : o.anchors) {
-    const double v = a.log_weight + anchor_term(a.pose, pose_table);
+    const double v = a.log_weight + anchor_term(a, pose_table);
     if (v > best_v) best = &a, best_v = v;
   }
   return *best;
@@ -281,8 +327,7 @@ Eigen::VectorXd Likelihood::whitened_residuals(std::size_t i, const Pose& pose_t
     const Anchor& a = nearest_anchor(o, pose_table);
     r.segment<3>(at) = rotation_vector(a.pose.linear().transpose() * pose_table.linear()) /
                        options_.pose_prior_rot_rad;
-    r.segment<3>(at + 3) =
-        (pose_table.translation() - a.pose.translation()) / options_.pose_prior_trans_m;
+    r.segment<3>(at + 3) = whitened_translation(a, pose_table);
     at += 6;
   }
   r.conservativeResize(at);

@@ -52,6 +52,18 @@ struct LikelihoodOptions {
   double pose_prior_rot_rad = 0.035;
   /// Same for the translation, per axis, metres. Default 0.004 m (4 mm).
   double pose_prior_trans_m = 0.004;
+  /// The translation's sigma along the line of sight (from the first camera's centre through the
+  /// anchor's centre), metres; pose_prior_trans_m stays the sigma across it. A pose estimated
+  /// from one image fixes depth worse than the position across the view, so its error is larger
+  /// along the line of sight. 0 (default): pose_prior_trans_m, the isotropic Gaussian.
+  double pose_prior_depth_m = 0;
+  /// Heavy tail along the line of sight: the translation's component along it follows a
+  /// Student-t with this many degrees of freedom instead of the Gaussian, scaled so that its
+  /// curvature at the estimate is the Gaussian's (the Laplace covariances, hence the evidence
+  /// tolerances, stay as they are), while an estimate several sigma off along the ray (what a
+  /// monocular estimator gets wrong) costs the logarithm of the distance, not its square, and the
+  /// knowledge prior can move the object to where it rests. 0 (default): the Gaussian.
+  double pose_prior_depth_dof = 0;
   /// Default Unobserved (the library's earlier behaviour; right when the estimator derived the
   /// pose from the same keypoints, which All would count twice). The CLI's default is All
   /// (measured in docs/scene-eval.md).
@@ -123,6 +135,9 @@ class Likelihood {
   struct Anchor {  ///< a pose of the pose-prior mixture
     Pose pose = Pose::Identity();
     double log_weight = 0;
+    /// Unit line of sight (table frame) through the anchor's centre: the depth axis of the
+    /// anisotropic translation term.
+    Eigen::Vector3d line_of_sight = Eigen::Vector3d::UnitZ();
   };
   struct ObjectTerm {
     std::vector<View> views;
@@ -140,7 +155,11 @@ class Likelihood {
   };
   [[nodiscard]] double pose_prior(const ObjectTerm& o, const Pose& pose_table) const;
   /// One anchor's pose term (without its weight): the Gaussian or the heavy-tailed mixture.
-  [[nodiscard]] double anchor_term(const Pose& anchor, const Pose& pose_table) const;
+  [[nodiscard]] double anchor_term(const Anchor& anchor, const Pose& pose_table) const;
+  /// The whitened translation residual from `anchor` (squared norm: across the line of sight
+  /// over pose_prior_trans_m, along it over the depth sigma).
+  [[nodiscard]] Eigen::Vector3d whitened_translation(const Anchor& anchor,
+                                                     const Pose& pose_table) const;
   /// The anchor of `o` with the largest weighted pose-prior term at `pose_table`.
   [[nodiscard]] const Anchor& nearest_anchor(const ObjectTerm& o, const Pose& pose_table) const;
   [[nodiscard]] bool scores_pose(const ObjectTerm& o) const {
@@ -157,6 +176,9 @@ class Likelihood {
   double log_inlier_ = 0;                  ///< log(1 - F)
   double log_outlier_depth_ = 0;           ///< log(F / depth_outlier_range_m)
   double log_norm_pose_ = 0;               ///< normalizer of the 6-d pose prior
+  double depth_sigma_m_ = 0;               ///< pose prior sigma along the line of sight
+  double depth_t_scale_m_ = 0;             ///< the Student-t's scale along it (dof > 0)
+  bool isotropic_pose_ = true;             ///< no depth sigma of its own, no Student-t
   double log_narrow_ = 0, log_broad_ = 0;  ///< mixture: log(1 - f), log f - 6 log scale
 };
 

@@ -151,6 +151,73 @@ TEST(Likelihood, HeavyTailedPosePriorIsTheMixture) {
   EXPECT_NE(heavy.validate().find("pose_prior_broad_fraction"), std::string::npos);
 }
 
+TEST(Likelihood, PosePriorAlongTheLineOfSight) {
+  // No keypoints: the pose term alone. Depth sigma 12 mm along the camera's ray through the
+  // estimate, 4 mm across it.
+  Scene s;
+  s.camera = testing::test_camera();
+  s.table = testing::test_table();
+  std::mt19937_64 rng(3);
+  const Pose measured = testing::make_pose({0.05, 0.02, 0.05});
+  testing::add_object(s, "1", {0.05, 0.05, 0.05}, measured, 0, 0.0, rng);
+  const Eigen::Vector3d eye = s.table.T_sensor_table.inverse().translation();
+  const Eigen::Vector3d v = (measured.translation() - eye).normalized();
+  const Eigen::Vector3d across = v.cross(Eigen::Vector3d::UnitZ()).normalized();
+  LikelihoodOptions opt;
+  opt.pose_prior_rot_rad = 0.1;
+  opt.pose_prior_trans_m = 0.004;
+  opt.pose_prior_depth_m = 0.012;
+  const Likelihood lik(s, opt);
+  const double root = std::sqrt(2 * std::numbers::pi);
+  const double norm =
+      -3 * std::log(0.1 * root) - 2 * std::log(0.004 * root) - std::log(0.012 * root);
+  EXPECT_NEAR(lik.object_log_likelihood(0, measured), norm, 1e-9);
+  auto moved = [&](const Eigen::Vector3d& d) {
+    Pose p = measured;
+    p.translation() += d;
+    return lik.object_log_likelihood(0, p);
+  };
+  EXPECT_NEAR(moved(0.012 * v), norm - 0.5, 1e-9);       // one depth sigma
+  EXPECT_NEAR(moved(0.004 * across), norm - 0.5, 1e-9);  // one sigma across
+  EXPECT_NEAR(moved(0.024 * v + 0.004 * across), norm - 2.5, 1e-9);
+  // Student-t along the ray (nu = 2): its curvature at the estimate is the Gaussian's, and 3
+  // sigma off costs (nu + 1) / 2 log(1 + x^2 / (nu s^2)) with s^2 = sigma^2 (nu + 1) / nu.
+  LikelihoodOptions t = opt;
+  t.pose_prior_depth_dof = 2;
+  const Likelihood lt(s, t);
+  auto moved_t = [&](double along) {
+    Pose p = measured;
+    p.translation() += along * v;
+    return lt.object_log_likelihood(0, p);
+  };
+  const double h = 1e-4;
+  EXPECT_NEAR((moved_t(h) + moved_t(-h) - 2 * moved_t(0)) / (h * h), -1 / (0.012 * 0.012),
+              1e-3 / (0.012 * 0.012));
+  const double s2 = 0.012 * 0.012 * 1.5;
+  const double t_norm = -3 * std::log(0.1 * root) - 2 * std::log(0.004 * root) + std::lgamma(1.5) -
+                        std::lgamma(1.0) - 0.5 * std::log(2 * std::numbers::pi) -
+                        0.5 * std::log(s2);
+  EXPECT_NEAR(moved_t(0), t_norm, 1e-9);
+  EXPECT_NEAR(moved_t(0.036), t_norm - 1.5 * std::log1p(0.036 * 0.036 / (2 * s2)), 1e-9);
+  EXPECT_GT(moved_t(0.036) - moved_t(0), moved(0.036 * v) - norm);  // the tail is lighter to pay
+  // The whitened residuals carry the same costs (observed object, scope all).
+  Scene seen = s;
+  testing::add_object(seen, "2", {0.05, 0.05, 0.05}, measured, 14, 1.0, rng);
+  t.pose_prior_scope = PosePriorScope::All;
+  LikelihoodOptions tk = t;
+  tk.pose_prior_scope = PosePriorScope::Unobserved;
+  const Likelihood la(seen, t), lk(seen, tk);
+  Pose p = measured;
+  p.translation() += 0.036 * v + 0.004 * across;
+  const Eigen::VectorXd ra = la.whitened_residuals(1, p), rk = lk.whitened_residuals(1, p);
+  EXPECT_NEAR(0.5 * (ra.squaredNorm() - rk.squaredNorm()),
+              0.5 + 1.5 * std::log1p(0.036 * 0.036 / (2 * s2)), 1e-9);
+  t.pose_prior_depth_dof = -1;
+  EXPECT_NE(t.validate().find("pose_prior_depth_dof"), std::string::npos);
+  opt.pose_prior_depth_m = -0.01;
+  EXPECT_NE(opt.validate().find("pose_prior_depth_m"), std::string::npos);
+}
+
 TEST(Likelihood, PosePriorOnEveryObjectPullsTheFitTowardsTheEstimate) {
   // 14 keypoints at 1 px leave the depth uncertain by centimetres; the estimate 12 mm off along z
   // with a 4 mm sigma: the fit moves most of the way to it, and the Laplace covariance shrinks.
