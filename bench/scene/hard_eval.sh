@@ -2,7 +2,8 @@
 # Scenes right on the hard sets of scripts/make_hard_sets.sh, one line per kind:
 #   bench/scene/hard_eval.sh SETS PART RULES [scene eval flags...]
 # e.g. bench/scene/hard_eval.sh out/hard dev rules/tabletop.mln --pose-prior unobserved
-# PART is dev (tuned on) or held_out (measured once at the end). KSMC overrides the binary.
+# PART is dev or tune (tuned on), held_out (a check) or final (the clean hold-out, run once at the
+# end); see scripts/make_hard_sets.sh. KSMC overrides the binary.
 # Each kind's full `scene eval` output goes to SETS/PART/KIND.eval.txt.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
