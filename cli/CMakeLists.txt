@@ -59,6 +59,7 @@ add_library(ksmc_cli_scene STATIC
   scene_eval_command.cpp
   scene_import_bop_command.cpp
   scene_draw.cpp
+  scene_imaging_dispatch.cpp
 )
 ksmc_target_defaults(ksmc_cli_scene)
 ksmc_unity_build(ksmc_cli_scene)
@@ -68,6 +69,22 @@ target_link_libraries(ksmc_cli_scene PUBLIC ksmc_cli ksmc::scene_model ksmc::sce
                       nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 if(NOT KSMC_UNITY_BUILD)
   target_precompile_headers(ksmc_cli_scene PRIVATE <CLI/CLI.hpp>)
+endif()
+
+# `scene model`, `scene render`, `scene detect` (scene/imaging, OpenCV SIFT): their own
+# executable ksmc-scene-imaging, which ksmc-scene runs (cli/scene_imaging_dispatch.cpp).
+add_library(ksmc_cli_scene_imaging STATIC
+  scene_imaging_common.cpp
+  scene_model_command.cpp
+  scene_render_command.cpp
+  scene_detect_command.cpp
+)
+ksmc_target_defaults(ksmc_cli_scene_imaging)
+ksmc_unity_build(ksmc_cli_scene_imaging)
+target_link_libraries(ksmc_cli_scene_imaging PUBLIC ksmc_cli ksmc::scene_imaging
+                      nlohmann_json::nlohmann_json)
+if(NOT KSMC_UNITY_BUILD)
+  target_precompile_headers(ksmc_cli_scene_imaging PRIVATE <CLI/CLI.hpp>)
 endif()
 
 # Where ksmc looks for ksmc-scene in an installation, relative to its own folder.
@@ -90,3 +107,9 @@ add_dependencies(ksmc-scene ksmc-scene-draw)
 
 install(TARGETS ksmc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ksmc-scene RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/ksmc)
+
+add_executable(ksmc-scene-imaging scene_imaging_main.cpp)
+ksmc_target_defaults(ksmc-scene-imaging)
+target_link_libraries(ksmc-scene-imaging PRIVATE ksmc_cli_scene_imaging)
+add_dependencies(ksmc-scene ksmc-scene-imaging)
+install(TARGETS ksmc-scene-imaging RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/ksmc)

@@ -10,6 +10,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/evidence_flags.hpp"
+#include "cli/scene_imaging.hpp"
 #include "scene/evidence/rules.hpp"
 #include "scene/model/io.hpp"
 
@@ -137,6 +138,7 @@ void add_scene_command(CLI::App& app, Runner& run) {
   add_scene_synth_command(*scene_app, run);
   add_scene_eval_command(*scene_app, run);
   add_scene_import_bop_command(*scene_app, run);
+  add_scene_imaging_dispatch(*scene_app, run);
 }
 
 }  // namespace ksmc::cli

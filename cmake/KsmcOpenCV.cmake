@@ -4,10 +4,9 @@
 # OpenCVConfig.cmake provides them; without it (the main job installs only
 # libopencv-{core,imgproc}-dev, scripts/setup.sh) they are found by hand, so the build does not
 # need the whole OpenCV (VTK, GDAL, Qt, ...).
-set(_ksmc_opencv_modules core imgproc)
-if(KSMC_BUILD_TESTS)
-  list(APPEND _ksmc_opencv_modules calib3d)
-endif()
+# scene/imaging (`scene model/render/detect`, ksmc-scene-imaging) adds features2d (SIFT), flann
+# (matching) and calib3d (triangulation).
+set(_ksmc_opencv_modules core imgproc flann features2d calib3d)
 find_package(OpenCV 4 QUIET CONFIG COMPONENTS ${_ksmc_opencv_modules})
 if(OpenCV_FOUND)
   message(STATUS "OpenCV ${OpenCV_VERSION} (OpenCVConfig.cmake): ${_ksmc_opencv_modules}")
@@ -22,7 +21,7 @@ foreach(module ${_ksmc_opencv_modules})
     INTERFACE_INCLUDE_DIRECTORIES ${KSMC_OPENCV_INCLUDE_DIR})
 endforeach()
 target_link_libraries(opencv_imgproc INTERFACE opencv_core)
-if(TARGET opencv_calib3d)
-  target_link_libraries(opencv_calib3d INTERFACE opencv_imgproc opencv_core)
-endif()
+target_link_libraries(opencv_flann INTERFACE opencv_core)
+target_link_libraries(opencv_features2d INTERFACE opencv_flann opencv_imgproc opencv_core)
+target_link_libraries(opencv_calib3d INTERFACE opencv_features2d opencv_imgproc opencv_core)
 message(STATUS "OpenCV (found by hand): ${KSMC_OPENCV_core_LIBRARY} and ${_ksmc_opencv_modules}")

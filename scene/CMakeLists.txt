@@ -1,9 +1,10 @@
 # scene: the table-top analysis as a pipeline of libraries with one-way dependencies:
 #   model (scene files, camera, boxes) <- evidence (FCL, rules binding) <- analysis (likelihood,
 #   prior, DDMCMC, marginals, scene graph) <- datasets (synth, eval, BOP) and render (graph,
-#   overlay, plots, reports).
+#   overlay, plots, reports); imaging (object database, renderer, pose estimation from images:
+#   model <- imaging, with OpenCV's SIFT; only ksmc-scene-imaging links it).
 # ksmc::scene is all of them, for the CLI and the tests.
-foreach(stage model evidence analysis datasets render)
+foreach(stage model evidence analysis datasets render imaging)
   add_subdirectory(${stage})
 endforeach()
 

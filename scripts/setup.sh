@@ -12,6 +12,8 @@ packages=(
   # drawing the overlay and plots: only the two modules used (libopencv-dev would bring in VTK,
   # GDAL, Qt, ...; cmake/KsmcOpenCV.cmake finds these without its OpenCVConfig.cmake)
   libopencv-core-dev libopencv-imgproc-dev
+  # `scene model/render/detect` (scene/imaging): SIFT, matching, triangulation; 16-bit PNG
+  libopencv-features2d-dev libopencv-flann-dev libopencv-calib3d-dev libpng-dev
   libstb-dev             # PNG/JPEG reading, PNG writing (instead of OpenCV's imgcodecs)
   libfcl-dev             # box-box collision and distance
   libcli11-dev           # command line
@@ -32,7 +34,6 @@ if [ "${1:-}" = "--test" ]; then
     dpkg-dev file          # the .deb package (cpack, dpkg-shlibdeps) and its test
     strace                 # tests/self_contained_test.sh
     neovim                 # a real LSP client for the ksmc lsp test (tests/lsp/nvim_test.lua)
-    libopencv-calib3d-dev  # tests/scene/model/camera_test.cpp checks against cv::projectPoints
   )
 fi
 

@@ -1,0 +1,169 @@
+// `ksmc scene detect --calib CALIB --db DB -o SCENE.json`: object poses from a stereo pair or an
+// RGB-D image (scene/imaging/detect.hpp, the paper's Algorithm 1) as a version-2 scene file.
+// CALIB is a scene file whose `cameras` (and `depth`) describe the rig; its cameras' `image`
+// members name the images unless --images does. Nothing is written when an error stops it.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli/scene_imaging.hpp"
+#include "scene/imaging/detect.hpp"
+#include "scene/imaging/image_io.hpp"
+#include "scene/model/io.hpp"
+
+namespace ksmc::cli {
+namespace {
+
+constexpr const char* kDetect = "ksmc scene detect";
+namespace fs = std::filesystem;
+
+struct DetectArgs {
+  std::string calib, db, output, debug_dir, depth;
+  std::vector<std::string> images;
+  bool table_from_calib = false;
+  scene::DetectOptions options;
+};
+
+/// `path` as the output scene file should name it: relative to the scene's folder.
+std::string relative_to(const std::string& path, const std::string& scene_file) {
+  std::error_code ec;
+  const fs::path abs = fs::absolute(path, ec);
+  const fs::path base = fs::absolute(scene_file, ec).parent_path();
+  const fs::path rel = abs.lexically_relative(base);
+  return rel.empty() ? abs.string() : rel.string();
+}
+
+int run_detect(DetectArgs& a) {
+  auto error = [](const std::string& e) {
+    print_error(kDetect, e);
+    return kBadInput;
+  };
+  if (auto bad = a.options.validate(); !bad.empty()) return error("invalid option: " + bad);
+  for (const auto* p : {&a.calib, &a.db})
+    if (auto bad = unreadable_file(*p); !bad.empty()) return error(bad);
+  if (!a.debug_dir.empty())
+    if (auto bad = check_new_folder(a.debug_dir); !bad.empty()) return error("--debug: " + bad);
+  scene::DetectInput in;
+  try {
+    in.rig = scene::load_scene(a.calib);
+  } catch (const scene::SceneError& e) {
+    print_file_error(kDetect, a.calib, e.what());
+    return kBadInput;
+  }
+  // The images: --images, else the calibration's camera images (relative to it).
+  std::vector<std::string> paths = a.images;
+  const std::size_t want = in.rig.depth ? 1 : in.rig.num_cameras();
+  if (paths.empty())
+    for (std::size_t c = 0; c < want && c < in.rig.num_cameras(); ++c) {
+      const std::string& im = in.rig.camera_at(c).image;
+      if (im.empty())
+        return error(fmt::format(
+            "{}: camera '{}' names no image: give the images with --images", a.calib,
+            in.rig.camera_at(c).id));
+      paths.push_back(fs::path(im).is_relative()
+                          ? (fs::path(a.calib).parent_path() / im).string()
+                          : im);
+    }
+  std::string depth_path = a.depth;
+  if (in.rig.depth && depth_path.empty() && !paths.empty()) {
+    const fs::path p(paths[0]);
+    depth_path = (p.parent_path() / (p.stem().string() + "_depth.png")).string();
+  }
+  if (!in.rig.depth && !a.depth.empty())
+    return error("--depth: the calibration has no `depth` section (not an RGB-D camera)");
+  try {
+    for (const auto& p : paths) {
+      if (auto bad = unreadable_file(p); !bad.empty()) return error(bad);
+      in.colour.push_back(scene::read_colour_image(p));
+    }
+    if (in.rig.depth) {
+      if (auto bad = unreadable_file(depth_path); !bad.empty())
+        return error(bad + " (the depth image; give it with --depth)");
+      in.depth = scene::read_depth_image(depth_path);
+    }
+    if (auto bad = scene::check_detect_input(in); !bad.empty()) return error(a.calib + ": " + bad);
+    const scene::ObjectDb db = scene::load_object_db(a.db, /*textures=*/false);
+    if (db.objects.empty()) return error(a.db + ": the database has no objects");
+    if (db.num_keypoints() < 2) return error(a.db + ": the database has no keypoints");
+    scene::Detection det = scene::detect_objects(in, db, a.options);
+    for (const auto& w : det.warnings) std::cerr << kDetect << ": warning: " << w << "\n";
+    if (!det.has_table) {
+      if (!a.table_from_calib)
+        return error(fmt::format(
+            "cannot find the table plane ({} 3D points off the objects, at least {} needed); "
+            "--table-from-calib takes the calibration's table",
+            det.table_points, a.options.table_min_points));
+    }
+    if (a.table_from_calib) {
+      det.T_sensor_table = in.rig.table.T_sensor_table;
+      det.table_half_extents = in.rig.table.half_extents;
+    }
+    std::vector<std::string> rel;
+    for (const auto& p : paths) rel.push_back(relative_to(p, a.output));
+    const scene::Scene out = scene::detection_scene(det, in, db, rel);
+    if (!a.debug_dir.empty()) {
+      std::vector<std::pair<std::string, std::string>> files;
+      for (auto& [name, png] : scene::debug_pictures(det, in, db))
+        files.emplace_back(name, std::string(png.begin(), png.end()));
+      if (auto bad = write_folder(a.debug_dir, files); !bad.empty()) return error(bad);
+    }
+    if (auto bad = write_file_atomically(a.output, scene::scene_to_json(out)); !bad.empty())
+      return error(bad);
+    std::size_t alternatives = 0;
+    for (const auto& o : det.objects) alternatives += o.hypotheses.size() - 1;
+    std::cout << fmt::format(
+        "detected {} object(s) ({} other hypotheses) from {} keypoints, {} stereo matches, {} "
+        "database matches; table from {} of {} points; wrote {}\n",
+        det.objects.size(), alternatives, det.keypoints[0].size() + det.keypoints[1].size(),
+        det.stereo_matches.size(), det.correspondences.size(),
+        a.table_from_calib ? 0 : det.table_inliers, det.table_points, a.output);
+  } catch (const scene::ImagingError& e) {
+    return error(e.what());
+  }
+  return kOk;
+}
+
+}  // namespace
+
+void add_scene_detect_command(CLI::App& scene_app, Runner& run) {
+  auto a = std::make_shared<DetectArgs>();
+  auto* cmd = scene_app.add_subcommand(
+      "detect",
+      "Estimate object poses from stereo or RGB-D images (SIFT, the paper's Algorithm 1) and "
+      "write a scene file");
+  cmd->add_option("--calib", a->calib,
+                  "Scene file whose cameras (stereo pair, or one camera with `depth`) describe "
+                  "the rig; `scene render` writes one")
+      ->required();
+  cmd->add_option("--db", a->db, "Object database (scene model)")->required();
+  cmd->add_option("-o,--output", a->output, "Scene file to write (version 2)")->required();
+  cmd->add_option("--images", a->images,
+                  "Left and right images (stereo) or the colour image (RGB-D); default: the "
+                  "calibration's camera images");
+  cmd->add_option("--depth", a->depth,
+                  "RGB-D: 16-bit depth PNG registered to the colour image (default: "
+                  "<colour stem>_depth.png beside it)");
+  cmd->add_option("--depth-scale", a->options.depth_scale, "Metres per depth unit")
+      ->capture_default_str();
+  cmd->add_option("--debug", a->debug_dir,
+                  "Write the pose-estimation pictures (stereo matches, database matches, "
+                  "hypotheses) into this new folder");
+  auto& o = a->options;
+  cmd->add_option("--seed", o.seed, "Seed of the triple draws and RANSAC")->capture_default_str();
+  cmd->add_option("--iterations", o.iterations, "Triples drawn per database object")
+      ->capture_default_str();
+  cmd->add_option("--min-inliers", o.min_inliers, "Inliers a pose hypothesis needs")
+      ->capture_default_str();
+  cmd->add_option("--inlier-m", o.inlier_m, "Inlier distance of a match to a pose, metres")
+      ->capture_default_str();
+  cmd->add_option("--ratio", o.db_ratio, "Lowe's ratio for database matches")
+      ->capture_default_str();
+  cmd->add_flag("--table-from-calib", a->table_from_calib,
+                "Take the table from the calibration file instead of fitting a plane");
+  cmd->callback([&run, a] { run = [a] { return run_detect(*a); }; });
+}
+
+}  // namespace ksmc::cli

@@ -1,0 +1,265 @@
+#include "scene/imaging/detect.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <opencv2/features2d.hpp>
+#include <opencv2/flann.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "scene/imaging/image_io.hpp"
+#include "scene/model/camera.hpp"
+
+namespace ksmc::scene {
+namespace {
+
+struct Features {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;
+};
+
+Features sift_features(const cv::Mat& bgr) {
+  cv::Mat grey;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  Features f;
+  cv::SIFT::create()->detectAndCompute(grey, cv::noArray(), f.keypoints, f.descriptors);
+  return f;
+}
+
+/// Database match (object, point) per query descriptor that passes the ratio test, else
+/// (-1, -1). The database holds each face point from several views, so the second neighbour for
+/// the ratio test is the nearest one of another object or more than 5 mm from the first.
+std::vector<std::pair<int, int>> match_database(const cv::Mat& query, const ObjectDb& db,
+                                                const std::vector<std::pair<int, int>>& owner,
+                                                cv::flann::Index& index, double ratio) {
+  std::vector<std::pair<int, int>> out(static_cast<std::size_t>(query.rows), {-1, -1});
+  if (query.empty() || owner.size() < 2) return out;
+  constexpr int kNeighbours = 8;
+  const int k = std::min<int>(kNeighbours, static_cast<int>(owner.size()));
+  cv::Mat idx, dist;
+  index.knnSearch(query, idx, dist, k, cv::flann::SearchParams(64));
+  for (int i = 0; i < query.rows; ++i) {
+    const auto best = owner[static_cast<std::size_t>(idx.at<int>(i, 0))];
+    const Eigen::Vector3d p = db.objects[static_cast<std::size_t>(best.first)].point(best.second);
+    float second = -1;  // squared L2, as FLANN gives it
+    for (int j = 1; j < k && second < 0; ++j) {
+      const int n = idx.at<int>(i, j);
+      if (n < 0) break;
+      const auto other = owner[static_cast<std::size_t>(n)];
+      if (other.first != best.first ||
+          (db.objects[static_cast<std::size_t>(other.first)].point(other.second) - p).norm() > 0.005)
+        second = dist.at<float>(i, j);
+    }
+    if (second >= 0 && dist.at<float>(i, 0) > ratio * ratio * second) continue;
+    out[static_cast<std::size_t>(i)] = best;
+  }
+  return out;
+}
+
+/// True when two database matches are the same face point (one object, within 5 mm).
+bool same_point(const ObjectDb& db, const std::pair<int, int>& a, const std::pair<int, int>& b) {
+  if (a.first < 0 || a.first != b.first) return false;
+  const DbObject& o = db.objects[static_cast<std::size_t>(a.first)];
+  return (o.point(a.second) - o.point(b.second)).norm() <= 0.005;
+}
+
+/// The measured depth at a keypoint: the median of the valid depths in its 3 x 3 neighbourhood
+/// (0 when fewer than 5 are valid).
+double depth_at(const cv::Mat& depth, const cv::Point2f& p, double scale) {
+  const int cx = static_cast<int>(std::lround(p.x)), cy = static_cast<int>(std::lround(p.y));
+  std::vector<double> v;
+  for (int y = cy - 1; y <= cy + 1; ++y)
+    for (int x = cx - 1; x <= cx + 1; ++x)
+      if (x >= 0 && y >= 0 && x < depth.cols && y < depth.rows && depth.at<std::uint16_t>(y, x) > 0)
+        v.push_back(depth.at<std::uint16_t>(y, x) * scale);
+  if (v.size() < 5) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+Eigen::Vector3d back_project(const Camera& cam, const cv::Point2f& p, double z) {
+  const Eigen::Vector3d ray = cam.K.inverse() * Eigen::Vector3d(p.x, p.y, 1.0);
+  return cam.T_sensor_camera * (ray * z);
+}
+
+bool inside_any(const Eigen::Vector3d& p, const std::vector<DetectedObject>& objects,
+                const ObjectDb& db, double margin) {
+  for (const auto& o : objects) {
+    const Pose& pose = o.hypotheses.front().sensor_from_object;
+    const Eigen::Vector3d q = pose.inverse() * p;
+    const Eigen::Vector3d h = db.objects[static_cast<std::size_t>(o.db_object)].half_extents;
+    if ((q.cwiseAbs() - h).maxCoeff() <= margin) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::string DetectOptions::validate() const {
+  if (!(db_ratio > 0 && db_ratio <= 1)) return "db_ratio: expected 0 < r <= 1";
+  if (!(stereo_ratio > 0 && stereo_ratio <= 1)) return "stereo_ratio: expected 0 < r <= 1";
+  if (!(epipolar_px > 0)) return "epipolar_px: expected a positive number";
+  if (iterations < 1 || iterations > 100000) return "iterations: expected 1..100000";
+  if (!(inlier_m > 0 && inlier_m < 1)) return "inlier_m: expected 0 < d < 1 m";
+  if (min_inliers < 3) return "min_inliers: expected at least 3";
+  if (!(depth_scale > 0)) return "depth_scale: expected a positive number";
+  if (max_hypotheses < 1) return "max_hypotheses: expected at least 1";
+  return {};
+}
+
+std::string check_detect_input(const DetectInput& in) {
+  const Scene& rig = in.rig;
+  const std::size_t cams = rig.num_cameras();
+  if (cams == 0) return "the calibration has no camera";
+  const bool rgbd = rig.depth.has_value();
+  if (rgbd && (cams != 1 || rig.depth->camera != 0))
+    return "RGB-D needs one camera with the depth section on it; rigs of several cameras with "
+           "depth are not supported yet";
+  if (!rgbd && cams != 2)
+    return fmt::format(
+        "the calibration has {} camera(s): pose estimation needs a stereo pair (two cameras) or "
+        "an RGB-D camera (one camera and a `depth` section); a single colour camera is not "
+        "supported yet",
+        cams);
+  const std::size_t want = rgbd ? 1 : 2;
+  if (in.colour.size() != want)
+    return fmt::format("expected {} colour image(s), got {}", want, in.colour.size());
+  for (std::size_t c = 0; c < want; ++c) {
+    const Camera& cam = rig.camera_at(c);
+    const cv::Mat& img = in.colour[c];
+    if (img.cols != cam.width || img.rows != cam.height)
+      return fmt::format("image {} is {} x {} pixels but camera '{}' of the calibration is {} x {}",
+                         c + 1, img.cols, img.rows, cam.id, cam.width, cam.height);
+    if (const std::string bad = camera_projection_error(cam); !bad.empty())
+      return "camera '" + cam.id + "': " + bad;
+  }
+  if (rgbd) {
+    if (in.depth.empty()) return "an RGB-D calibration needs a depth image";
+    if (in.depth.type() != CV_16UC1) return "the depth image must be 16-bit grey";
+    if (in.depth.size() != in.colour[0].size())
+      return fmt::format("the depth image is {} x {} pixels but the colour image is {} x {}",
+                         in.depth.cols, in.depth.rows, in.colour[0].cols, in.colour[0].rows);
+  }
+  return {};
+}
+
+Detection detect_objects(const DetectInput& input, const ObjectDb& db,
+                         const DetectOptions& options) {
+  if (const std::string bad = options.validate(); !bad.empty())
+    throw ImagingError("invalid detect option: " + bad);
+  if (const std::string bad = check_detect_input(input); !bad.empty()) throw ImagingError(bad);
+  if (db.num_keypoints() < 2) throw ImagingError("the object database has no keypoints");
+  Detection det;
+  // Step 1: SIFT keypoints.
+  std::vector<Features> f;
+  for (const auto& img : input.colour) f.push_back(sift_features(img));
+  for (std::size_t c = 0; c < f.size(); ++c) {
+    det.keypoints[c] = f[c].keypoints;
+    if (f[c].keypoints.empty())
+      det.warnings.push_back(fmt::format("image {} has no SIFT keypoints", c + 1));
+  }
+  // Step 2: the database's descriptors in one FLANN index (KD-trees; seeded: FLANN draws its
+  // split dimensions with std::rand).
+  cv::Mat all_desc;
+  std::vector<std::pair<int, int>> owner;
+  for (std::size_t o = 0; o < db.objects.size(); ++o) {
+    const DbObject& obj = db.objects[o];
+    if (obj.num_keypoints() == 0) continue;
+    all_desc.push_back(obj.descriptors);
+    for (int i = 0; i < obj.num_keypoints(); ++i) owner.emplace_back(static_cast<int>(o), i);
+  }
+  cvflann::seed_random(static_cast<unsigned>(options.seed));
+  cv::flann::Index index(all_desc, cv::flann::KDTreeIndexParams(4));
+  if (input.stereo()) {
+    det.stereo_matches = stereo_matches(input.rig, f[0].keypoints, f[0].descriptors,
+                                        f[1].keypoints, f[1].descriptors, options);
+    cv::Mat ql, qr;
+    std::vector<cv::Point2f> pl, pr;
+    for (const auto& [l, r] : det.stereo_matches) {
+      ql.push_back(f[0].descriptors.row(l));
+      qr.push_back(f[1].descriptors.row(r));
+      pl.push_back(f[0].keypoints[static_cast<std::size_t>(l)].pt);
+      pr.push_back(f[1].keypoints[static_cast<std::size_t>(r)].pt);
+    }
+    const auto ml = match_database(ql, db, owner, index, options.db_ratio);
+    const auto mr = match_database(qr, db, owner, index, options.db_ratio);
+    const std::vector<Eigen::Vector3d> X = triangulate(input.rig, pl, pr);
+    for (std::size_t k = 0; k < X.size(); ++k) {
+      if (!(X[k].z() > 0)) continue;
+      if (same_point(db, ml[k], mr[k])) {  // left and right: the same database point
+        det.correspondences.push_back({ml[k].first, ml[k].second, X[k],
+                                       det.stereo_matches[k].first, det.stereo_matches[k].second,
+                                       0.0});
+      }
+    }
+  } else {
+    const Camera& cam = input.rig.camera_at(0);
+    const auto m = match_database(f[0].descriptors, db, owner, index, options.db_ratio);
+    for (std::size_t k = 0; k < m.size(); ++k) {
+      if (m[k].first < 0) continue;
+      const cv::Point2f p = f[0].keypoints[k].pt;
+      const double z = depth_at(input.depth, p, options.depth_scale);
+      if (!(z > 0)) continue;
+      det.correspondences.push_back(
+          {m[k].first, m[k].second, back_project(cam, p, z), static_cast<int>(k), -1, z});
+    }
+  }
+  if (det.correspondences.empty())
+    det.warnings.push_back("no keypoint matched the object database");
+  // Steps 3-9: per database object, hypotheses from triples, clustered and refined.
+  for (std::size_t o = 0; o < db.objects.size(); ++o) {
+    std::vector<int> corr;
+    for (std::size_t k = 0; k < det.correspondences.size(); ++k)
+      if (det.correspondences[k].db_object == static_cast<int>(o)) corr.push_back(static_cast<int>(k));
+    const DbObject& obj = db.objects[o];
+    std::vector<PoseCluster> clusters =
+        pose_clusters(det.correspondences, corr, obj, options, options.seed * 1000 + o);
+    // Clusters near an earlier one (centre closer than the box's largest half extent) are its
+    // other hypotheses; the rest are further objects with the same texture.
+    std::vector<DetectedObject> found;
+    for (auto& c : clusters) {
+      DetectedObject* home = nullptr;
+      for (auto& d : found)
+        if ((d.hypotheses.front().sensor_from_object.translation() -
+             c.sensor_from_object.translation())
+                .norm() < obj.half_extents.maxCoeff())
+          home = &d;
+      if (home == nullptr) {
+        found.push_back({static_cast<int>(o), {}});
+        home = &found.back();
+      }
+      if (static_cast<int>(home->hypotheses.size()) < options.max_hypotheses)
+        home->hypotheses.push_back(std::move(c));
+    }
+    for (auto& d : found) det.objects.push_back(std::move(d));
+  }
+  // The table: the dominant plane of the 3D points that lie on no detected object.
+  std::vector<Eigen::Vector3d> pts;
+  if (input.stereo()) {
+    std::vector<cv::Point2f> pl, pr;
+    for (const auto& [l, r] : det.stereo_matches) {
+      pl.push_back(f[0].keypoints[static_cast<std::size_t>(l)].pt);
+      pr.push_back(f[1].keypoints[static_cast<std::size_t>(r)].pt);
+    }
+    for (const auto& p : triangulate(input.rig, pl, pr))
+      if (p.z() > 0 && p.z() < 10 && !inside_any(p, det.objects, db, 0.01)) pts.push_back(p);
+  } else {
+    const Camera& cam = input.rig.camera_at(0);
+    for (int y = 4; y < input.depth.rows; y += 8)
+      for (int x = 4; x < input.depth.cols; x += 8) {
+        const double z = input.depth.at<std::uint16_t>(y, x) * options.depth_scale;
+        if (!(z > 0)) continue;
+        const Eigen::Vector3d p = back_project(cam, cv::Point2f(x, y), z);
+        if (!inside_any(p, det.objects, db, 0.01)) pts.push_back(p);
+      }
+  }
+  const PlaneFit plane = fit_table_plane(pts, options);
+  det.table_points = static_cast<int>(pts.size());
+  det.has_table = plane.found;
+  det.T_sensor_table = plane.T_sensor_table;
+  det.table_half_extents = plane.half_extents;
+  det.table_inliers = plane.inliers;
+  return det;
+}
+
+}  // namespace ksmc::scene

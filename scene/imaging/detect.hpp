@@ -1,0 +1,147 @@
+#pragma once
+/// The paper's pose estimation (Algorithm 1; docs/scene-detect.md "Pose estimation") from a
+/// stereo pair or an RGB-D image: SIFT keypoints (OpenCV), checked by stereo matching (a left
+/// keypoint and a right keypoint that are each other's best match among the keypoints near the
+/// epipolar line, with Lowe's ratio test), matched to the object database (FLANN, ratio test);
+/// a stereo keypoint is kept when its left and right keypoints match the same database point
+/// (the same face point: the database holds each from several views, object_db.hpp),
+/// and becomes a 3D point by triangulation (RGB-D: back-projection with the measured depth).
+/// For each database object, pose hypotheses from random triples of its matches (Umeyama's
+/// least-squares rigid fit, Eigen), clustered by pose; each cluster is refined on its inliers
+/// (RANSAC-style: fit, re-select inliers, fit again). Clusters at one place are the hypotheses
+/// of one object, best first; clusters elsewhere are other objects (a texture seen twice gives
+/// two objects). The table is the dominant plane of the remaining 3D points (RANSAC).
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <opencv2/core/mat.hpp>
+#include <opencv2/core/types.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "scene/imaging/object_db.hpp"
+#include "scene/model/scene.hpp"
+
+namespace ksmc::scene {
+
+struct DetectOptions {
+  std::uint64_t seed = 1;       ///< triple draws, table RANSAC, FLANN trees
+  double db_ratio = 0.8;        ///< Lowe's ratio for database matches
+  double stereo_ratio = 0.9;    ///< Lowe's ratio for stereo matches
+  double epipolar_px = 2.0;     ///< stereo candidates lie this close to the epipolar line
+  int iterations = 300;         ///< triples drawn per database object
+  double inlier_m = 0.01;       ///< a match agrees with a pose within this distance
+  int min_inliers = 6;          ///< a cluster needs this many inliers to become a hypothesis
+  double cluster_m = 0.02;      ///< hypotheses closer than this (and cluster_deg) cluster
+  double cluster_deg = 10.0;
+  int max_hypotheses = 4;       ///< per object, best first
+  double depth_scale = 0.001;   ///< metres per unit of the depth image (RGB-D)
+  double table_inlier_m = 0.006;  ///< table plane RANSAC tolerance
+  int table_min_points = 12;    ///< fewer 3D points off the objects: no table plane
+  [[nodiscard]] std::string validate() const;
+};
+
+/// What the estimator works on: the rig (a scene's cameras and depth; objects are ignored) and
+/// its images. Stereo: two cameras, colour[0] and colour[1]. RGB-D: one camera with `depth`
+/// and colour[0] registered to the depth image.
+struct DetectInput {
+  Scene rig;
+  std::vector<cv::Mat> colour;
+  cv::Mat depth;  ///< CV_16UC1 for RGB-D, else empty
+  [[nodiscard]] bool stereo() const { return colour.size() == 2; }
+};
+
+/// Checks the rig and the images (kind of rig, image sizes against the calibration, depth image
+/// type): empty when they can be used, else what is wrong.
+[[nodiscard]] std::string check_detect_input(const DetectInput& input);
+
+/// A kept keypoint matched to the database, with its 3D point in the sensor frame.
+struct Correspondence {
+  int db_object = -1, db_point = -1;
+  Eigen::Vector3d sensor = Eigen::Vector3d::Zero();
+  int left = -1, right = -1;  ///< keypoint indices (right -1 for RGB-D)
+  double depth_m = 0;         ///< RGB-D: measured depth along the camera axis, else 0
+};
+
+struct PoseCluster {
+  Pose sensor_from_object = Pose::Identity();
+  std::vector<int> inliers;  ///< indices into Detection::correspondences
+  int members = 0;           ///< hypotheses (triples) in the cluster
+  double score = 0;          ///< inliers / matches of the object near the pose, in [0, 1]
+};
+
+struct DetectedObject {
+  int db_object = -1;
+  std::vector<PoseCluster> hypotheses;  ///< best first
+};
+
+struct Detection {
+  std::vector<cv::KeyPoint> keypoints[2];           ///< left (or colour) and right
+  std::vector<std::pair<int, int>> stereo_matches;  ///< (left, right)
+  std::vector<Correspondence> correspondences;
+  std::vector<DetectedObject> objects;
+  bool has_table = false;
+  Pose T_sensor_table = Pose::Identity();
+  Eigen::Vector3d table_half_extents{0.6, 0.4, 0.02};
+  int table_points = 0, table_inliers = 0;
+  std::vector<std::string> warnings;
+};
+
+/// Runs Algorithm 1. Throws ImagingError for invalid options or input (check_detect_input).
+[[nodiscard]] Detection detect_objects(const DetectInput& input, const ObjectDb& db,
+                                       const DetectOptions& options);
+
+// --- the steps (stereo_match.cpp, pose_hypotheses.cpp, table_plane.cpp), for the tests
+
+/// Mutual best matches between left and right descriptors among pairs whose undistorted pixels
+/// lie within options.epipolar_px of each other's epipolar lines, with the ratio test.
+[[nodiscard]] std::vector<std::pair<int, int>> stereo_matches(
+    const Scene& rig, const std::vector<cv::KeyPoint>& left, const cv::Mat& left_desc,
+    const std::vector<cv::KeyPoint>& right, const cv::Mat& right_desc,
+    const DetectOptions& options);
+
+/// Sensor-frame points of stereo matches (cv::triangulatePoints on undistorted pixels).
+[[nodiscard]] std::vector<Eigen::Vector3d> triangulate(const Scene& rig,
+                                                       const std::vector<cv::Point2f>& left,
+                                                       const std::vector<cv::Point2f>& right);
+
+/// The pose clusters of one database object from its correspondences `corr` (indices into
+/// `all`), best first.
+[[nodiscard]] std::vector<PoseCluster> pose_clusters(const std::vector<Correspondence>& all,
+                                                     const std::vector<int>& corr,
+                                                     const DbObject& object,
+                                                     const DetectOptions& options,
+                                                     std::uint64_t seed);
+
+/// Rigid transform (Umeyama, no scale) taking model points onto sensor points (3 x N each).
+[[nodiscard]] Pose rigid_fit(const Eigen::Matrix3Xd& model, const Eigen::Matrix3Xd& sensor);
+
+struct PlaneFit {
+  bool found = false;
+  Pose T_sensor_table = Pose::Identity();
+  Eigen::Vector3d half_extents{0.6, 0.4, 0.02};
+  int inliers = 0;
+};
+/// The dominant plane of sensor-frame points (RANSAC, then least squares on the inliers) as a
+/// table frame: z along the normal towards the camera, origin at the inliers' centroid, x along
+/// the sensor's x axis projected into the plane; the table's extent covers the inliers.
+[[nodiscard]] PlaneFit fit_table_plane(const std::vector<Eigen::Vector3d>& points,
+                                       const DetectOptions& options);
+
+// --- output (detect_scene.cpp, debug_draw.cpp)
+
+/// The detection as a version-2 scene: the rig's cameras with `image_paths` (as written into
+/// the file), the table, one object per detected object (class and box from the database, best
+/// hypothesis as `pose`, the others as `hypotheses`, the inlier keypoints in every view and
+/// their depths, `score`, and `extra` with the database object and match counts).
+[[nodiscard]] Scene detection_scene(const Detection& det, const DetectInput& input,
+                                    const ObjectDb& db,
+                                    const std::vector<std::string>& image_paths);
+
+/// The pictures of the paper's pose-estimation figure as (file name, PNG bytes): stereo
+/// matches, database matches per object (left and right), hypotheses over the left image.
+[[nodiscard]] std::vector<std::pair<std::string, std::vector<unsigned char>>> debug_pictures(
+    const Detection& det, const DetectInput& input, const ObjectDb& db);
+
+}  // namespace ksmc::scene

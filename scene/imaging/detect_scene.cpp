@@ -1,0 +1,83 @@
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "scene/imaging/detect.hpp"
+#include "scene/analysis/likelihood.hpp"
+#include "scene/analysis/pnp.hpp"
+#include "scene/model/constant_name.hpp"
+
+namespace ksmc::scene {
+
+Scene detection_scene(const Detection& det, const DetectInput& input, const ObjectDb& db,
+                      const std::vector<std::string>& image_paths) {
+  Scene s;
+  s.version = 2;
+  s.camera = input.rig.camera;
+  s.other_cameras = input.rig.other_cameras;
+  s.has_camera = true;
+  s.depth = input.rig.depth;
+  for (std::size_t c = 0; c < s.num_cameras() && c < image_paths.size(); ++c)
+    (c == 0 ? s.camera : s.other_cameras[c - 1]).image = image_paths[c];
+  s.table.id = input.rig.table.id;
+  s.table.constant = input.rig.table.constant;
+  s.table.T_sensor_table = det.T_sensor_table;
+  s.table.half_extents = det.table_half_extents;
+  const Pose table_from_sensor = det.T_sensor_table.inverse();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t views = s.num_cameras();
+  for (std::size_t k = 0; k < det.objects.size(); ++k) {
+    const DetectedObject& d = det.objects[k];
+    const DbObject& dbo = db.objects[static_cast<std::size_t>(d.db_object)];
+    const PoseCluster& best = d.hypotheses.front();
+    SceneObject o;
+    o.id = std::to_string(k + 1);
+    o.constant = mln_constant_for_id(o.id);
+    o.cls = dbo.cls;
+    o.half_extents = dbo.half_extents;
+    o.pose_table = table_from_sensor * best.sensor_from_object;
+    o.score = best.score;
+    for (std::size_t h = 1; h < d.hypotheses.size(); ++h)
+      o.hypotheses.push_back(
+          {table_from_sensor * d.hypotheses[h].sensor_from_object, d.hypotheses[h].score});
+    Keypoints& kp = o.keypoints;
+    if (views > 1) kp.other_views.assign(views - 1, {});
+    for (int i : best.inliers) {
+      const Correspondence& c = det.correspondences[static_cast<std::size_t>(i)];
+      kp.model.push_back(dbo.point(c.db_point));
+      const cv::Point2f l = det.keypoints[0][static_cast<std::size_t>(c.left)].pt;
+      kp.image.emplace_back(l.x, l.y);
+      if (views > 1) {
+        const Eigen::Vector2d r =
+            c.right >= 0 ? Eigen::Vector2d(det.keypoints[1][static_cast<std::size_t>(c.right)].pt.x,
+                                           det.keypoints[1][static_cast<std::size_t>(c.right)].pt.y)
+                         : Eigen::Vector2d(nan, nan);
+        kp.other_views[0].push_back(r);
+      }
+      if (s.depth) kp.depth_m.push_back(c.depth_m > 0 ? c.depth_m : nan);
+    }
+    nlohmann::json extra = {{"detector", "ksmc scene detect"},
+                            {"db_object", dbo.name},
+                            {"inliers", best.inliers.size()},
+                            {"triples", best.members}};
+    o.extra_json = extra.dump();
+    s.objects.push_back(std::move(o));
+  }
+  // The final fit of each best pose: Levenberg-Marquardt on the reprojection error of its
+  // inlier keypoints in every view (and their depths), the analysis' sensor model
+  // (scene/analysis/pnp.hpp); pixels are more precise than triangulated depths.
+  const Likelihood likelihood(s);
+  for (std::size_t i = 0; i < s.objects.size(); ++i)
+    s.objects[i].pose_table = refine_pose(likelihood, i, s.objects[i].pose_table);
+  nlohmann::json prov = {{"generator", "ksmc scene detect"},
+                         {"table_points", det.table_points},
+                         {"table_inliers", det.table_inliers},
+                         {"stereo_matches", det.stereo_matches.size()},
+                         {"database_matches", det.correspondences.size()}};
+  s.provenance_json = prov.dump();
+  return s;
+}
+
+}  // namespace ksmc::scene
