@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -24,6 +25,7 @@ struct DetectArgs {
   std::string calib, db, output, debug_dir, depth;
   std::vector<std::string> images;
   bool table_from_calib = false;
+  bool timing = false;
   scene::DetectOptions options;
 };
 
@@ -60,12 +62,10 @@ int run_detect(DetectArgs& a) {
     for (std::size_t c = 0; c < want && c < in.rig.num_cameras(); ++c) {
       const std::string& im = in.rig.camera_at(c).image;
       if (im.empty())
-        return error(fmt::format(
-            "{}: camera '{}' names no image: give the images with --images", a.calib,
-            in.rig.camera_at(c).id));
-      paths.push_back(fs::path(im).is_relative()
-                          ? (fs::path(a.calib).parent_path() / im).string()
-                          : im);
+        return error(fmt::format("{}: camera '{}' names no image: give the images with --images",
+                                 a.calib, in.rig.camera_at(c).id));
+      paths.push_back(fs::path(im).is_relative() ? (fs::path(a.calib).parent_path() / im).string()
+                                                 : im);
     }
   std::string depth_path = a.depth;
   if (in.rig.depth && depth_path.empty() && !paths.empty()) {
@@ -85,10 +85,19 @@ int run_detect(DetectArgs& a) {
       in.depth = scene::read_depth_image(depth_path);
     }
     if (auto bad = scene::check_detect_input(in); !bad.empty()) return error(a.calib + ": " + bad);
+    const auto start = std::chrono::steady_clock::now();
     const scene::ObjectDb db = scene::load_object_db(a.db, /*textures=*/false);
     if (db.objects.empty()) return error(a.db + ": the database has no objects");
     if (db.num_keypoints() < 2) return error(a.db + ": the database has no keypoints");
+    const auto t0 = std::chrono::steady_clock::now();
     scene::Detection det = scene::detect_objects(in, db, a.options);
+    if (a.timing) {
+      std::cerr << fmt::format("{}: timing: database load {:.3f} s", kDetect,
+                               std::chrono::duration<double>(t0 - start).count());
+      for (const auto& [name, sec] : det.step_seconds)
+        std::cerr << fmt::format(", {} {:.3f} s", name, sec);
+      std::cerr << "\n";
+    }
     for (const auto& w : det.warnings) std::cerr << kDetect << ": warning: " << w << "\n";
     if (!det.has_table) {
       if (!a.table_from_calib)
@@ -161,6 +170,7 @@ void add_scene_detect_command(CLI::App& scene_app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--ratio", o.db_ratio, "Lowe's ratio for database matches")
       ->capture_default_str();
+  cmd->add_flag("--timing", a->timing, "Print the wall-clock time of each step (stderr)");
   cmd->add_flag("--table-from-calib", a->table_from_calib,
                 "Take the table from the calibration file instead of fitting a plane");
   cmd->callback([&run, a] { run = [a] { return run_detect(*a); }; });

@@ -45,8 +45,9 @@ void add_scene_imaging_dispatch(CLI::App& scene_app, Runner& run) {
   static const std::pair<const char*, const char*> kCommands[] = {
       {"model", "Build an object database (boxes, face textures, SIFT keypoints) from images"},
       {"render", "Render a scene's textured boxes into its cameras (stereo pair or RGB-D)"},
-      {"detect", "Estimate object poses from stereo or RGB-D images (SIFT, the paper's "
-                 "Algorithm 1) and write a scene file"}};
+      {"detect",
+       "Estimate object poses from stereo or RGB-D images (SIFT, the paper's "
+       "Algorithm 1) and write a scene file"}};
   for (const auto& [name, what] : kCommands) {
     auto* cmd = scene_app.add_subcommand(name, what);
     cmd->prefix_command();

@@ -53,8 +53,9 @@ scene::DbObject build(const ObjectSpec& s, const scene::ModelOptions& o) {
   bool any = false;
   for (const auto& t : tex) any = any || !t.empty();
   if (!any)
-    throw scene::ImagingError(s.where + ": no face image and no procedural seed: nothing to "
-                                        "take keypoints from");
+    throw scene::ImagingError(s.where +
+                              ": no face image and no procedural seed: nothing to "
+                              "take keypoints from");
   return scene::make_db_object(s.name, s.cls, s.half, tex, o);
 }
 
@@ -114,11 +115,12 @@ int run_model(ModelArgs& a) {
     print_error(kModel, e);
     return kBadInput;
   };
-  const int sources = (!a.spec.empty() ? 1 : 0) + (!a.from_scene.empty() ? 1 : 0) +
-                      (!a.name.empty() ? 1 : 0);
+  const int sources =
+      (!a.spec.empty() ? 1 : 0) + (!a.from_scene.empty() ? 1 : 0) + (!a.name.empty() ? 1 : 0);
   if (sources != 1)
-    return error("give one of: a SPEC.json, --from-scene SCENE (with --procedural SEED), or "
-                 "--name with --half-extents and --face/--procedural");
+    return error(
+        "give one of: a SPEC.json, --from-scene SCENE (with --procedural SEED), or "
+        "--name with --half-extents and --face/--procedural");
   if (!(a.px_per_mm > 0 && a.px_per_mm <= 20)) return error("--px-per-mm: expected 0 < r <= 20");
   if (a.options.max_keypoints_per_face < 1) return error("--max-keypoints: expected >= 1");
   a.options.px_per_m = a.px_per_mm * 1000.0;
@@ -153,8 +155,9 @@ int run_model(ModelArgs& a) {
         const auto eq = f.find('=');
         const int face = eq == std::string::npos ? -1 : scene::box_face_index(f.substr(0, eq));
         if (face < 0)
-          return error("--face: expected FACE=IMAGE with FACE one of +x, -x, +y, -y, +z, -z, got '" +
-                       f + "'");
+          return error(
+              "--face: expected FACE=IMAGE with FACE one of +x, -x, +y, -y, +z, -z, got '" + f +
+              "'");
         o.face_files[face] = f.substr(eq + 1);
         if (auto bad = unreadable_file(o.face_files[face]); !bad.empty()) return error(bad);
       }
@@ -173,8 +176,8 @@ int run_model(ModelArgs& a) {
                              db.num_keypoints(), a.output);
     for (const auto& o : db.objects)
       if (o.num_keypoints() < 20)
-        std::cerr << fmt::format("{}: warning: object '{}' has only {} keypoints\n", kModel,
-                                 o.name, o.num_keypoints());
+        std::cerr << fmt::format("{}: warning: object '{}' has only {} keypoints\n", kModel, o.name,
+                                 o.num_keypoints());
   } catch (const scene::SceneError& e) {
     print_file_error(kModel, a.from_scene, e.what());
     return kBadInput;

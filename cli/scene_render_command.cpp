@@ -77,22 +77,22 @@ int run_render(RenderArgs& a) {
     for (const auto& v : r.visibility) {
       objects.push_back(
           {{"id", v.id},
-           {"db_object", v.db_object >= 0
-                             ? nlohmann::json(db.objects[static_cast<std::size_t>(v.db_object)].name)
-                             : nlohmann::json()},
+           {"db_object",
+            v.db_object >= 0
+                ? nlohmann::json(db.objects[static_cast<std::size_t>(v.db_object)].name)
+                : nlohmann::json()},
            {"visible_fraction", v.fraction()},
            {"visible_px", v.visible_px}});
       untextured += v.db_object < 0 ? 1 : 0;
     }
     files.emplace_back("calib.json", scene::scene_to_json(calib));
-    files.emplace_back("render.json",
-                       nlohmann::json{{"scene", a.scene_path},
-                                      {"seed", a.options.seed},
-                                      {"supersample", a.options.supersample},
-                                      {"views", views},
-                                      {"objects", objects}}
-                               .dump(2) +
-                           "\n");
+    files.emplace_back("render.json", nlohmann::json{{"scene", a.scene_path},
+                                                     {"seed", a.options.seed},
+                                                     {"supersample", a.options.supersample},
+                                                     {"views", views},
+                                                     {"objects", objects}}
+                                              .dump(2) +
+                                          "\n");
     if (auto bad = write_folder(a.output, files); !bad.empty()) return error(bad);
     std::cout << fmt::format("rendered {} camera(s), {} object(s) to {}\n", r.views.size(),
                              r.visibility.size(), a.output);
@@ -113,8 +113,7 @@ void add_scene_render_command(CLI::App& scene_app, Runner& run) {
   auto a = std::make_shared<RenderArgs>();
   auto* cmd = scene_app.add_subcommand(
       "render", "Render a scene's textured boxes into its cameras (stereo pair or RGB-D)");
-  cmd->add_option("scene", a->scene_path, "Scene file (.scene.json) with a camera rig")
-      ->required();
+  cmd->add_option("scene", a->scene_path, "Scene file (.scene.json) with a camera rig")->required();
   cmd->add_option("--db", a->db_path, "Object database (scene model) with the face textures")
       ->required();
   cmd->add_option("-o,--output", a->output, "Output folder (must not exist or be empty)")

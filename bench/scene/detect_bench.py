@@ -9,7 +9,8 @@ images (`scene render`), `scene detect`, then per object of the scene that camer
 least 30 % of (render.json): found or not, and the pose error of the detection against the true
 pose (translation of the box centre in mm, rotation in degrees), both in the sensor frame. With
 --eval, the detected scenes get the synthetic scene's labels (mapped through the database
-object each detection names) and `scene eval` decides them (end to end). Times are wall-clock
+object each detection names; an object whose supporter was not detected is labelled hidden,
+since something unseen is under it) and `scene eval` decides them (end to end). Times are wall-clock
 seconds of `scene detect` (run under `taskset -c 0` when available: one core).
 """
 import argparse
@@ -135,7 +136,14 @@ def main():
             ids = {o["id"] for o in det["objects"]}
             false_ids = [o["id"] for o in det["objects"]
                          if first[o["extra"]["db_object"]] != o["id"] or o["extra"]["db_object"] in gt.get("false", [])]
-            hidden_ids = [first[t] for t in gt.get("hidden", []) if t in first]
+            hidden_ids = {first[t] for t in gt.get("hidden", []) if t in first}
+            # A supporter that was not detected is a hidden object too: what it carries is
+            # labelled hidden (the analysis should find something under it).
+            table_id = truth["table"].get("id", "T")
+            for s_id, t_id in gt.get("support", []):
+                if s_id != table_id and s_id not in first and t_id in first:
+                    hidden_ids.add(first[t_id])
+            hidden_ids = sorted(hidden_ids)
             support = [[first.get(s, "T" if s == truth["table"].get("id", "T") else None), first.get(t)]
                        for s, t in gt.get("support", [])]
             support = [e for e in support if e[0] is not None and e[1] is not None and e[0] in ids | {"T"}]

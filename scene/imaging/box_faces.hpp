@@ -3,8 +3,9 @@
 /// Face f (0..5) is +x, -x, +y, -y, +z, -z: axis a = f / 2, sign s = +1 for even f. With the
 /// other axes b = (a + 1) % 3 and c = (a + 2) % 3, the texture's column direction is s e_b and
 /// its row direction -e_c, so a face seen from outside shows its texture unmirrored, upright
-/// for the side faces of a box standing on its z axis (c = z for the +-x faces). A texture pixel (column x, row y) of a W x H texture lies at
-/// s h_a e_a + (2 (x + 0.5) / W - 1) h_b s e_b - (2 (y + 0.5) / H - 1) h_c e_c.
+/// for the side faces of a box standing on its z axis (c = z for the +-x faces). A texture pixel
+/// (column x, row y) of a W x H texture lies at s h_a e_a + (2 (x + 0.5) / W - 1) h_b s e_b - (2 (y
+/// + 0.5) / H - 1) h_c e_c.
 
 #include <Eigen/Core>
 #include <array>
@@ -19,12 +20,12 @@ inline constexpr int kBoxFaces = 6;
 [[nodiscard]] int box_face_index(const std::string& name);
 
 struct FaceFrame {
-  Eigen::Vector3d centre;   ///< face centre in the box frame
-  Eigen::Vector3d normal;   ///< outward unit normal
-  Eigen::Vector3d u_dir;    ///< unit direction of texture columns
-  Eigen::Vector3d v_dir;    ///< unit direction of texture rows
-  double half_u = 0;        ///< half width along u_dir, metres
-  double half_v = 0;        ///< half height along v_dir, metres
+  Eigen::Vector3d centre;  ///< face centre in the box frame
+  Eigen::Vector3d normal;  ///< outward unit normal
+  Eigen::Vector3d u_dir;   ///< unit direction of texture columns
+  Eigen::Vector3d v_dir;   ///< unit direction of texture rows
+  double half_u = 0;       ///< half width along u_dir, metres
+  double half_v = 0;       ///< half height along v_dir, metres
 };
 [[nodiscard]] FaceFrame box_face(const Eigen::Vector3d& half_extents, int face);
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <opencv2/features2d.hpp>
 #include <opencv2/flann.hpp>
@@ -27,19 +28,22 @@ Features sift_features(const cv::Mat& bgr) {
 }
 
 /// Database match (object, point) per query descriptor that passes the ratio test, else
-/// (-1, -1). The database holds each face point from several views, so the second neighbour for
-/// the ratio test is the nearest one of another object or more than 5 mm from the first.
-std::vector<std::pair<int, int>> match_database(const cv::Mat& query, const ObjectDb& db,
-                                                const std::vector<std::pair<int, int>>& owner,
-                                                cv::flann::Index& index, double ratio) {
+/// (-1, -1); `nearest` (when given) gets every query's nearest neighbour. The database holds each
+/// face point from several views, so the second neighbour for the ratio test is the nearest one of
+/// another object or more than 5 mm from the first.
+std::vector<std::pair<int, int>> match_database(
+    const cv::Mat& query, const ObjectDb& db, const std::vector<std::pair<int, int>>& owner,
+    cv::flann::Index& index, double ratio, std::vector<std::pair<int, int>>* nearest = nullptr) {
   std::vector<std::pair<int, int>> out(static_cast<std::size_t>(query.rows), {-1, -1});
+  if (nearest != nullptr) nearest->assign(out.size(), {-1, -1});
   if (query.empty() || owner.size() < 2) return out;
   constexpr int kNeighbours = 8;
   const int k = std::min<int>(kNeighbours, static_cast<int>(owner.size()));
   cv::Mat idx, dist;
-  index.knnSearch(query, idx, dist, k, cv::flann::SearchParams(64));
+  index.knnSearch(query, idx, dist, k, cv::flann::SearchParams(32));
   for (int i = 0; i < query.rows; ++i) {
     const auto best = owner[static_cast<std::size_t>(idx.at<int>(i, 0))];
+    if (nearest != nullptr) (*nearest)[static_cast<std::size_t>(i)] = best;
     const Eigen::Vector3d p = db.objects[static_cast<std::size_t>(best.first)].point(best.second);
     float second = -1;  // squared L2, as FLANN gives it
     for (int j = 1; j < k && second < 0; ++j) {
@@ -47,7 +51,8 @@ std::vector<std::pair<int, int>> match_database(const cv::Mat& query, const Obje
       if (n < 0) break;
       const auto other = owner[static_cast<std::size_t>(n)];
       if (other.first != best.first ||
-          (db.objects[static_cast<std::size_t>(other.first)].point(other.second) - p).norm() > 0.005)
+          (db.objects[static_cast<std::size_t>(other.first)].point(other.second) - p).norm() >
+              0.005)
         second = dist.at<float>(i, j);
     }
     if (second >= 0 && dist.at<float>(i, 0) > ratio * ratio * second) continue;
@@ -150,6 +155,12 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
   if (const std::string bad = check_detect_input(input); !bad.empty()) throw ImagingError(bad);
   if (db.num_keypoints() < 2) throw ImagingError("the object database has no keypoints");
   Detection det;
+  auto last = std::chrono::steady_clock::now();
+  auto step = [&](const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    det.step_seconds.emplace_back(name, std::chrono::duration<double>(now - last).count());
+    last = now;
+  };
   // Step 1: SIFT keypoints.
   std::vector<Features> f;
   for (const auto& img : input.colour) f.push_back(sift_features(img));
@@ -158,6 +169,7 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
     if (f[c].keypoints.empty())
       det.warnings.push_back(fmt::format("image {} has no SIFT keypoints", c + 1));
   }
+  step("sift");
   // Step 2: the database's descriptors in one FLANN index (KD-trees; seeded: FLANN draws its
   // split dimensions with std::rand).
   cv::Mat all_desc;
@@ -170,9 +182,11 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
   }
   cvflann::seed_random(static_cast<unsigned>(options.seed));
   cv::flann::Index index(all_desc, cv::flann::KDTreeIndexParams(4));
+  step("database index");
   if (input.stereo()) {
-    det.stereo_matches = stereo_matches(input.rig, f[0].keypoints, f[0].descriptors,
-                                        f[1].keypoints, f[1].descriptors, options);
+    det.stereo_matches = stereo_matches(input.rig, f[0].keypoints, f[0].descriptors, f[1].keypoints,
+                                        f[1].descriptors, options);
+    step("stereo matches");
     cv::Mat ql, qr;
     std::vector<cv::Point2f> pl, pr;
     for (const auto& [l, r] : det.stereo_matches) {
@@ -181,15 +195,18 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
       pl.push_back(f[0].keypoints[static_cast<std::size_t>(l)].pt);
       pr.push_back(f[1].keypoints[static_cast<std::size_t>(r)].pt);
     }
-    const auto ml = match_database(ql, db, owner, index, options.db_ratio);
-    const auto mr = match_database(qr, db, owner, index, options.db_ratio);
+    std::vector<std::pair<int, int>> nl, nr;
+    const auto ml = match_database(ql, db, owner, index, options.db_ratio, &nl);
+    const auto mr = match_database(qr, db, owner, index, options.db_ratio, &nr);
     const std::vector<Eigen::Vector3d> X = triangulate(input.rig, pl, pr);
     for (std::size_t k = 0; k < X.size(); ++k) {
       if (!(X[k].z() > 0)) continue;
-      if (same_point(db, ml[k], mr[k])) {  // left and right: the same database point
-        det.correspondences.push_back({ml[k].first, ml[k].second, X[k],
-                                       det.stereo_matches[k].first, det.stereo_matches[k].second,
-                                       0.0});
+      // Left and right: the same database point (nearest neighbours; one of them passes the
+      // ratio test).
+      const bool left_ok = ml[k].first >= 0, right_ok = mr[k].first >= 0;
+      if ((left_ok || right_ok) && same_point(db, nl[k], nr[k])) {
+        det.correspondences.push_back({nl[k].first, nl[k].second, X[k], det.stereo_matches[k].first,
+                                       det.stereo_matches[k].second, 0.0});
       }
     }
   } else {
@@ -204,35 +221,45 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
           {m[k].first, m[k].second, back_project(cam, p, z), static_cast<int>(k), -1, z});
     }
   }
+  step("database matches");
   if (det.correspondences.empty())
     det.warnings.push_back("no keypoint matched the object database");
   // Steps 3-9: per database object, hypotheses from triples, clustered and refined.
   for (std::size_t o = 0; o < db.objects.size(); ++o) {
     std::vector<int> corr;
     for (std::size_t k = 0; k < det.correspondences.size(); ++k)
-      if (det.correspondences[k].db_object == static_cast<int>(o)) corr.push_back(static_cast<int>(k));
+      if (det.correspondences[k].db_object == static_cast<int>(o))
+        corr.push_back(static_cast<int>(k));
     const DbObject& obj = db.objects[o];
     std::vector<PoseCluster> clusters =
         pose_clusters(det.correspondences, corr, obj, options, options.seed * 1000 + o);
-    // Clusters near an earlier one (centre closer than the box's largest half extent) are its
-    // other hypotheses; the rest are further objects with the same texture.
+    // Clusters near an earlier one (centres closer than the box's half diagonal) are its other
+    // hypotheses; the rest are further objects with the same texture, when at least
+    // min_inliers of their inliers belong to no earlier object (else they are a wrong pose
+    // through some of its points, and dropped).
     std::vector<DetectedObject> found;
+    std::vector<bool> claimed(det.correspondences.size(), false);
     for (auto& c : clusters) {
       DetectedObject* home = nullptr;
       for (auto& d : found)
         if ((d.hypotheses.front().sensor_from_object.translation() -
              c.sensor_from_object.translation())
-                .norm() < obj.half_extents.maxCoeff())
+                .norm() < obj.half_extents.norm())
           home = &d;
       if (home == nullptr) {
+        int own = 0;
+        for (int k : c.inliers) own += claimed[static_cast<std::size_t>(k)] ? 0 : 1;
+        if (own < options.min_inliers) continue;
         found.push_back({static_cast<int>(o), {}});
         home = &found.back();
+        for (int k : c.inliers) claimed[static_cast<std::size_t>(k)] = true;
       }
       if (static_cast<int>(home->hypotheses.size()) < options.max_hypotheses)
         home->hypotheses.push_back(std::move(c));
     }
     for (auto& d : found) det.objects.push_back(std::move(d));
   }
+  step("pose hypotheses");
   // The table: the dominant plane of the 3D points that lie on no detected object.
   std::vector<Eigen::Vector3d> pts;
   if (input.stereo()) {
@@ -259,6 +286,7 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
   det.T_sensor_table = plane.T_sensor_table;
   det.table_half_extents = plane.half_extents;
   det.table_inliers = plane.inliers;
+  step("table plane");
   return det;
 }
 

@@ -4,7 +4,8 @@
 /// keypoint and a right keypoint that are each other's best match among the keypoints near the
 /// epipolar line, with Lowe's ratio test), matched to the object database (FLANN, ratio test);
 /// a stereo keypoint is kept when its left and right keypoints match the same database point
-/// (the same face point: the database holds each from several views, object_db.hpp),
+/// (their nearest neighbours are the same face point, the database holding each from several
+/// views, object_db.hpp; and at least one of them passes the ratio test),
 /// and becomes a 3D point by triangulation (RGB-D: back-projection with the measured depth).
 /// For each database object, pose hypotheses from random triples of its matches (Umeyama's
 /// least-squares rigid fit, Eigen), clustered by pose; each cluster is refined on its inliers
@@ -26,19 +27,19 @@
 namespace ksmc::scene {
 
 struct DetectOptions {
-  std::uint64_t seed = 1;       ///< triple draws, table RANSAC, FLANN trees
-  double db_ratio = 0.8;        ///< Lowe's ratio for database matches
-  double stereo_ratio = 0.9;    ///< Lowe's ratio for stereo matches
-  double epipolar_px = 2.0;     ///< stereo candidates lie this close to the epipolar line
-  int iterations = 300;         ///< triples drawn per database object
-  double inlier_m = 0.01;       ///< a match agrees with a pose within this distance
-  int min_inliers = 6;          ///< a cluster needs this many inliers to become a hypothesis
-  double cluster_m = 0.02;      ///< hypotheses closer than this (and cluster_deg) cluster
+  std::uint64_t seed = 1;     ///< triple draws, table RANSAC, FLANN trees
+  double db_ratio = 0.85;     ///< Lowe's ratio for database matches
+  double stereo_ratio = 0.9;  ///< Lowe's ratio for stereo matches
+  double epipolar_px = 2.0;   ///< stereo candidates lie this close to the epipolar line
+  int iterations = 300;       ///< triples drawn per database object
+  double inlier_m = 0.01;     ///< a match agrees with a pose within this distance
+  int min_inliers = 6;        ///< a cluster needs this many inliers to become a hypothesis
+  double cluster_m = 0.02;    ///< hypotheses closer than this (and cluster_deg) cluster
   double cluster_deg = 10.0;
-  int max_hypotheses = 4;       ///< per object, best first
-  double depth_scale = 0.001;   ///< metres per unit of the depth image (RGB-D)
+  int max_hypotheses = 4;         ///< per object, best first
+  double depth_scale = 0.001;     ///< metres per unit of the depth image (RGB-D)
   double table_inlier_m = 0.006;  ///< table plane RANSAC tolerance
-  int table_min_points = 12;    ///< fewer 3D points off the objects: no table plane
+  int table_min_points = 12;      ///< fewer 3D points off the objects: no table plane
   [[nodiscard]] std::string validate() const;
 };
 
@@ -86,6 +87,8 @@ struct Detection {
   Eigen::Vector3d table_half_extents{0.6, 0.4, 0.02};
   int table_points = 0, table_inliers = 0;
   std::vector<std::string> warnings;
+  /// Wall-clock seconds of the steps (SIFT, stereo, database, hypotheses, table), in order.
+  std::vector<std::pair<std::string, double>> step_seconds;
 };
 
 /// Runs Algorithm 1. Throws ImagingError for invalid options or input (check_detect_input).

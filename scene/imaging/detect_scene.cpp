@@ -4,9 +4,9 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "scene/imaging/detect.hpp"
 #include "scene/analysis/likelihood.hpp"
 #include "scene/analysis/pnp.hpp"
+#include "scene/imaging/detect.hpp"
 #include "scene/model/constant_name.hpp"
 
 namespace ksmc::scene {
@@ -71,7 +71,13 @@ Scene detection_scene(const Detection& det, const DetectInput& input, const Obje
   const Likelihood likelihood(s);
   for (std::size_t i = 0; i < s.objects.size(); ++i)
     s.objects[i].pose_table = refine_pose(likelihood, i, s.objects[i].pose_table);
+  nlohmann::json per_object = nlohmann::json::object();
+  for (const auto& c : det.correspondences) {
+    const std::string& name = db.objects[static_cast<std::size_t>(c.db_object)].name;
+    per_object[name] = per_object.value(name, 0) + 1;
+  }
   nlohmann::json prov = {{"generator", "ksmc scene detect"},
+                         {"database_matches_per_object", per_object},
                          {"table_points", det.table_points},
                          {"table_inliers", det.table_inliers},
                          {"stereo_matches", det.stereo_matches.size()},

@@ -60,8 +60,7 @@ cv::Mat read_depth_image(const std::string& path) {
     throw ImagingError(path + ": cannot read the image: " + stbi_failure_reason());
   if (n != 1) {
     stbi_image_free(data);
-    throw ImagingError(path + ": a depth image must have one channel, it has " +
-                       std::to_string(n));
+    throw ImagingError(path + ": a depth image must have one channel, it has " + std::to_string(n));
   }
   cv::Mat depth = cv::Mat(h, w, CV_16UC1, data).clone();
   stbi_image_free(data);

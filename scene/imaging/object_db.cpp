@@ -37,8 +37,8 @@ std::size_t ObjectDb::num_keypoints() const {
 }
 
 DbObject make_db_object(const std::string& name, const std::string& cls,
-                        const Eigen::Vector3d& half_extents,
-                        const std::array<cv::Mat, 6>& textures, const ModelOptions& options) {
+                        const Eigen::Vector3d& half_extents, const std::array<cv::Mat, 6>& textures,
+                        const ModelOptions& options) {
   if (!(half_extents.minCoeff() > 0) || !half_extents.allFinite())
     throw ImagingError(fmt::format("object '{}': half extents must be positive, got [{}, {}, {}]",
                                    name, half_extents.x(), half_extents.y(), half_extents.z()));
@@ -54,8 +54,8 @@ DbObject make_db_object(const std::string& name, const std::string& cls,
     const cv::Mat& tex = textures[f];
     if (tex.empty()) continue;
     if (tex.type() != CV_8UC3)
-      throw ImagingError(fmt::format("object '{}' face {}: expected an 8-bit colour texture",
-                                     name, box_face_name(f)));
+      throw ImagingError(fmt::format("object '{}' face {}: expected an 8-bit colour texture", name,
+                                     box_face_name(f)));
     o.textures[f] = tex;
     cv::Mat grey;
     cv::cvtColor(tex, grey, cv::COLOR_BGR2GRAY);
@@ -64,7 +64,8 @@ DbObject make_db_object(const std::string& name, const std::string& cls,
       // The face as a camera sees it from further away (scale) and obliquely (one axis
       // shortened): warp, smooth what is shrunk, detect, and take the keypoints back.
       const double sx = view[0], sy = view[1];
-      cv::Mat A = (cv::Mat_<double>(2, 3) << sx, 0, 0, 0, sy, 0);
+      // Pixel centres: texture x maps to (x + 0.5) sx - 0.5.
+      cv::Mat A = (cv::Mat_<double>(2, 3) << sx, 0, 0.5 * sx - 0.5, 0, sy, 0.5 * sy - 0.5);
       const cv::Size size(std::max(8, static_cast<int>(std::lround(tex.cols * sx))),
                           std::max(8, static_cast<int>(std::lround(tex.rows * sy))));
       cv::Mat src = grey, warped;
@@ -83,9 +84,8 @@ DbObject make_db_object(const std::string& name, const std::string& cls,
       cv::Mat d;
       sift->compute(warped, kps, d);
       for (const auto& k : kps) {
-        const Eigen::Vector3d p =
-            face_point(frame, (k.pt.x + 0.5) / sx - 0.5, (k.pt.y + 0.5) / sy - 0.5, tex.cols,
-                       tex.rows);
+        const Eigen::Vector3d p = face_point(frame, (k.pt.x + 0.5) / sx - 0.5,
+                                             (k.pt.y + 0.5) / sy - 0.5, tex.cols, tex.rows);
         pts.insert(pts.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
                                static_cast<float>(p.z())});
         faces.push_back(f);

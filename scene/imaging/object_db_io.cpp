@@ -21,13 +21,15 @@ namespace fs = std::filesystem;
 void write_object(cv::FileStorage& fs, const DbObject& o) {
   fs << "{";
   fs << "name" << o.name << "class" << o.cls;
-  fs << "half_extents" << std::vector<double>{o.half_extents.x(), o.half_extents.y(),
-                                              o.half_extents.z()};
-  fs << "textures" << "[";
+  fs << "half_extents"
+     << std::vector<double>{o.half_extents.x(), o.half_extents.y(), o.half_extents.z()};
+  fs << "textures"
+     << "[";
   for (int f = 0; f < kBoxFaces; ++f) {
     if (o.textures[f].empty()) continue;
     const std::vector<unsigned char> png = encode_colour_png(o.textures[f]);
-    fs << "{" << "face" << box_face_name(f) << "png" << cv::Mat(png, true).reshape(1, 1) << "}";
+    fs << "{"
+       << "face" << box_face_name(f) << "png" << cv::Mat(png, true).reshape(1, 1) << "}";
   }
   fs << "]";
   cv::Mat d8;
@@ -41,8 +43,7 @@ std::string where(const std::string& path, std::size_t i, const std::string& nam
                       : fmt::format("{}: objects[{}] ('{}')", path, i, name);
 }
 
-DbObject read_object(const cv::FileNode& n, const std::string& path, std::size_t i,
-                     bool textures) {
+DbObject read_object(const cv::FileNode& n, const std::string& path, std::size_t i, bool textures) {
   DbObject o;
   if (!n.isMap()) throw ImagingError(where(path, i, "") + ": expected a map");
   if (!n["name"].isString()) throw ImagingError(where(path, i, "") + ": missing `name`");
@@ -66,9 +67,9 @@ DbObject read_object(const cv::FileNode& n, const std::string& path, std::size_t
     t["png"] >> png;
     if (png.empty() || png.type() != CV_8UC1)
       throw ImagingError(tat + ".png: expected the PNG bytes");
-    o.textures[f] = decode_colour_image(std::vector<unsigned char>(png.begin<unsigned char>(),
-                                                                   png.end<unsigned char>()),
-                                        tat + ".png");
+    o.textures[f] = decode_colour_image(
+        std::vector<unsigned char>(png.begin<unsigned char>(), png.end<unsigned char>()),
+        tat + ".png");
   }
   cv::Mat d8;
   n["points"] >> o.points;
@@ -101,7 +102,8 @@ void save_object_db(const ObjectDb& db, const std::string& path) {
     cv::FileStorage out(tmp.string(), cv::FileStorage::WRITE | cv::FileStorage::BASE64);
     if (!out.isOpened()) throw ImagingError(path + ": cannot write the database");
     out << "format" << kObjectDbFormat << "version" << kObjectDbVersion;
-    out << "objects" << "[";
+    out << "objects"
+        << "[";
     for (const auto& o : db.objects) write_object(out, o);
     out << "]";
     out.release();

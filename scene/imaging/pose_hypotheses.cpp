@@ -82,8 +82,7 @@ std::vector<PoseCluster> pose_clusters(const std::vector<Correspondence>& all,
     for (int& k : t) k = corr[static_cast<std::size_t>(k)];
     if (!consistent_triple(t, all, object, options.inlier_m)) continue;
     const Pose pose = fit_on({t[0], t[1], t[2]}, all, object);
-    const int inl =
-        static_cast<int>(inliers_of(pose, all, corr, object, options.inlier_m).size());
+    const int inl = static_cast<int>(inliers_of(pose, all, corr, object, options.inlier_m).size());
     if (inl >= 3) hyps.push_back({pose, inl});
   }
   std::stable_sort(hyps.begin(), hyps.end(),

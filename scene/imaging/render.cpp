@@ -65,7 +65,7 @@ struct Sample {
 
 struct Textures {
   std::vector<cv::Mat> images;
-  std::vector<int> of_face;  // (box * 6 + face) -> texture id, -1 = plain colour
+  std::vector<int> of_face;       // (box * 6 + face) -> texture id, -1 = plain colour
   std::vector<cv::Scalar> plain;  // per box
 };
 
@@ -76,7 +76,7 @@ Textures gather_textures(const Scene& scene, const ObjectDb& db, const std::vect
   t.of_face.assign(boxes * kBoxFaces, -1);
   cv::RNG rng(o.seed * 31 + 5);
   t.images.push_back(procedural_cloth(o.seed, 512, 512));  // the table cloth
-  t.of_face[kTableBox * kBoxFaces + 4] = 0;  // the table top (+z)
+  t.of_face[kTableBox * kBoxFaces + 4] = 0;                // the table top (+z)
   t.plain.emplace_back(70, 90, 110);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const int g = rng.uniform(110, 200);
@@ -198,7 +198,8 @@ Rendering render_scene(const Scene& scene, const ObjectDb& db, const RenderOptio
           s.texture = -2;  // backdrop
           continue;
         }
-        if (c == 0 && hit.box > 0) ++out.visibility[static_cast<std::size_t>(hit.box) - 1].visible_px;
+        if (c == 0 && hit.box > 0)
+          ++out.visibility[static_cast<std::size_t>(hit.box) - 1].visible_px;
         const RayBox& b = boxes[static_cast<std::size_t>(hit.box)];
         const FaceFrame f = box_face(b.half, hit.face);
         const Eigen::Vector3d p = b.origin + hit.t * (b.dir_from_camera * d);
@@ -228,15 +229,16 @@ Rendering render_scene(const Scene& scene, const ObjectDb& db, const RenderOptio
         const Sample& s = samples[static_cast<std::size_t>(y) * w + x];
         if (s.texture <= -3) {
           const cv::Scalar& col = tex.plain[static_cast<std::size_t>(-3 - s.texture)];
-          img.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(col[0]),
-                                              cv::saturate_cast<uchar>(col[1]),
-                                              cv::saturate_cast<uchar>(col[2]));
+          img.at<cv::Vec3b>(y, x) =
+              cv::Vec3b(cv::saturate_cast<uchar>(col[0]), cv::saturate_cast<uchar>(col[1]),
+                        cv::saturate_cast<uchar>(col[2]));
         }
       }
     draw_textures(samples, tex, img);
     cv::Mat shade(h, w, CV_32F);
     for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) shade.at<float>(y, x) = samples[static_cast<std::size_t>(y) * w + x].shade;
+      for (int x = 0; x < w; ++x)
+        shade.at<float>(y, x) = samples[static_cast<std::size_t>(y) * w + x].shade;
     cv::Mat f32;
     img.convertTo(f32, CV_32FC3);
     cv::Mat shade3;

@@ -17,12 +17,12 @@
 namespace ksmc::scene {
 
 struct RenderOptions {
-  std::uint64_t seed = 1;      ///< table and backdrop textures, pixel and depth noise
-  int supersample = 2;         ///< rays per pixel along each axis (anti-aliasing), 1..4
-  double noise_sigma = 2.0;    ///< Gaussian pixel noise, grey levels (0..255)
-  double blur_sigma = 0.6;     ///< Gaussian blur, pixels (0: none)
+  std::uint64_t seed = 1;        ///< table and backdrop textures, pixel and depth noise
+  int supersample = 2;           ///< rays per pixel along each axis (anti-aliasing), 1..4
+  double noise_sigma = 2.0;      ///< Gaussian pixel noise, grey levels (0..255)
+  double blur_sigma = 0.6;       ///< Gaussian blur, pixels (0: none)
   double table_px_per_m = 1000;  ///< table cloth texture resolution
-  bool depth_noise = true;     ///< add the scene's depth noise c0 + c2 z^2 to the depth image
+  bool depth_noise = true;       ///< add the scene's depth noise c0 + c2 z^2 to the depth image
   [[nodiscard]] std::string validate() const;
 };
 
@@ -38,16 +38,16 @@ struct RenderedView {
 
 struct ObjectVisibility {
   std::string id;
-  int db_object = -1;      ///< index into the database, -1: untextured
-  long visible_px = 0;     ///< sub-pixels of camera 0 where the object is the nearest surface
-  long footprint_px = 0;   ///< sub-pixels of camera 0 where its box is hit at all
+  int db_object = -1;     ///< index into the database, -1: untextured
+  long visible_px = 0;    ///< sub-pixels of camera 0 where the object is the nearest surface
+  long footprint_px = 0;  ///< sub-pixels of camera 0 where its box is hit at all
   [[nodiscard]] double fraction() const {
     return footprint_px > 0 ? static_cast<double>(visible_px) / footprint_px : 0.0;
   }
 };
 
 struct Rendering {
-  std::vector<RenderedView> views;            ///< per camera of the scene
+  std::vector<RenderedView> views;           ///< per camera of the scene
   std::vector<ObjectVisibility> visibility;  ///< per scene object, in camera 0
 };
 

@@ -53,6 +53,7 @@ std::vector<std::pair<int, int>> stereo_matches(const Scene& rig,
                                                 const std::vector<cv::KeyPoint>& right,
                                                 const cv::Mat& right_desc,
                                                 const DetectOptions& options) {
+  if (left_desc.empty() || right_desc.empty()) return {};
   const Camera& cl = rig.camera_at(0);
   const Camera& cr = rig.camera_at(1);
   const std::vector<cv::Point2f> pl = undistorted(cl, positions(left));
@@ -76,8 +77,7 @@ std::vector<std::pair<int, int>> stereo_matches(const Scene& rig,
     }
   }
   const std::vector<int> l2r = best_matches(left_desc, right_desc, mask, options.stereo_ratio);
-  const std::vector<int> r2l =
-      best_matches(right_desc, left_desc, mask.t(), options.stereo_ratio);
+  const std::vector<int> r2l = best_matches(right_desc, left_desc, mask.t(), options.stereo_ratio);
   std::vector<std::pair<int, int>> out;
   for (std::size_t i = 0; i < l2r.size(); ++i) {
     const int j = l2r[i];

@@ -6,8 +6,7 @@
 
 namespace ksmc::scene {
 
-PlaneFit fit_table_plane(const std::vector<Eigen::Vector3d>& points,
-                         const DetectOptions& options) {
+PlaneFit fit_table_plane(const std::vector<Eigen::Vector3d>& points, const DetectOptions& options) {
   PlaneFit fit;
   const int n = static_cast<int>(points.size());
   if (n < std::max(3, options.table_min_points)) return fit;

@@ -36,7 +36,8 @@ cv::Mat procedural_texture(std::uint64_t seed, int width, int height) {
   const int shapes = std::max(12, width * height / 700);
   for (int i = 0; i < shapes; ++i) {
     const cv::Scalar c = random_colour(rng);
-    const cv::Scalar edge = rng.uniform(0, 2) == 0 ? cv::Scalar(20, 20, 20) : cv::Scalar(235, 235, 235);
+    const cv::Scalar edge =
+        rng.uniform(0, 2) == 0 ? cv::Scalar(20, 20, 20) : cv::Scalar(235, 235, 235);
     const cv::Point p = random_point(rng, width, height);
     const int r = rng.uniform(6, 25);
     switch (rng.uniform(0, 5)) {
@@ -84,8 +85,8 @@ cv::Mat procedural_backdrop(std::uint64_t seed, int width, int height, const cv:
   const int blobs = std::max(10, width * height / 4000);
   for (int i = 0; i < blobs; ++i) {
     const cv::Scalar shift(rng.uniform(-30, 30), rng.uniform(-30, 30), rng.uniform(-30, 30));
-    cv::circle(img, random_point(rng, width, height), rng.uniform(4, 30), base + shift,
-               cv::FILLED, cv::LINE_AA);
+    cv::circle(img, random_point(rng, width, height), rng.uniform(4, 30), base + shift, cv::FILLED,
+               cv::LINE_AA);
   }
   cv::GaussianBlur(img, img, cv::Size(0, 0), 2.0);
   return img;
@@ -96,7 +97,7 @@ cv::Mat procedural_cloth(std::uint64_t seed, int width, int height) {
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(110, 140, 165));
   const std::array<cv::Scalar, 4> palette{cv::Scalar(60, 80, 120), cv::Scalar(180, 200, 215),
                                           cv::Scalar(90, 120, 90), cv::Scalar(140, 100, 80)};
-  for (int i = 0; i < width * height / 300; ++i) {
+  for (int i = 0; i < width * height / 1500; ++i) {
     const cv::Scalar& c = palette[static_cast<std::size_t>(rng.uniform(0, 4))];
     const cv::Point p = random_point(rng, width, height);
     if (rng.uniform(0, 3) == 0)
