@@ -15,3 +15,11 @@ mkdir -p out
 build/cli/ksmc check rules/tabletop.mln
 build/cli/ksmc scene analyze examples/scenes/fig1.scene.json -r rules/tabletop.mln \
   --graph out/fig1.svg --overlay out/fig1-overlay.png --report out/fig1-report.json
+# The image flow (docs/scene-detect.md): the poses of the same scene's objects estimated from a
+# rendered stereo pair (SIFT, the paper's Algorithm 1), then the analysis of what was detected, its
+# overlay drawn over the left image, and the pose-estimation pictures in out/fig1-detect/.
+rm -rf out/fig1-detect
+build/cli/ksmc scene detect --calib examples/images/fig1/calib.json --db examples/images/fig1.db.yml.gz \
+  -o out/fig1-detected.scene.json --debug out/fig1-detect
+build/cli/ksmc scene analyze out/fig1-detected.scene.json -r rules/tabletop.mln \
+  --graph out/fig1-detected.svg --overlay out/fig1-detected-overlay.png

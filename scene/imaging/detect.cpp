@@ -37,7 +37,7 @@ std::vector<std::pair<int, int>> match_database(
   std::vector<std::pair<int, int>> out(static_cast<std::size_t>(query.rows), {-1, -1});
   if (nearest != nullptr) nearest->assign(out.size(), {-1, -1});
   if (query.empty() || owner.size() < 2) return out;
-  constexpr int kNeighbours = 8;
+  constexpr int kNeighbours = 12;
   const int k = std::min<int>(kNeighbours, static_cast<int>(owner.size()));
   cv::Mat idx, dist;
   index.knnSearch(query, idx, dist, k, cv::flann::SearchParams(32));
@@ -55,7 +55,9 @@ std::vector<std::pair<int, int>> match_database(
               0.005)
         second = dist.at<float>(i, j);
     }
-    if (second >= 0 && dist.at<float>(i, 0) > ratio * ratio * second) continue;
+    // No other point among the neighbours: a descriptor that many views share (a flat, generic
+    // patch), not a distinctive one.
+    if (second < 0 || dist.at<float>(i, 0) > ratio * ratio * second) continue;
     out[static_cast<std::size_t>(i)] = best;
   }
   return out;

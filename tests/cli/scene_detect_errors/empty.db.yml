@@ -1,0 +1,5 @@
+%YAML:1.0
+---
+format: "ksmc-object-db"
+version: 1
+objects: []
