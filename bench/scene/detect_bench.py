@@ -74,6 +74,7 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--min-visible", type=float, default=0.3)
     ap.add_argument("--synth", default="", help="extra `scene synth` options")
+    ap.add_argument("--detect", default="", help="extra `scene detect` options")
     ap.add_argument("--eval", action="store_true", help="end to end: label and `scene eval`")
     ap.add_argument("--keep", default="", help="keep the files in this new folder")
     a = ap.parse_args()
@@ -101,7 +102,8 @@ def main():
         run([ksmc, "scene", "render", sp, "--db", db, "-o", rdir, "--seed", str(i + 1)])
         t0 = time.perf_counter()
         p = subprocess.run(one_core + [ksmc, "scene", "detect", "--calib",
-                                       os.path.join(rdir, "calib.json"), "--db", db, "-o", out],
+                                       os.path.join(rdir, "calib.json"), "--db", db, "-o", out]
+                           + a.detect.split(),
                            capture_output=True, text=True)
         times.append(time.perf_counter() - t0)
         if p.returncode != 0:
