@@ -34,12 +34,16 @@ bool is_separator(const std::string& text, StatementRange r) {
   return true;
 }
 
-/// Comment blanking with its errors reported; returns the blanked text.
-std::string blank(SourceManager& sources, Diagnostics& diags, std::uint32_t file) {
+/// Comment blanking with its errors reported; returns the blanked text: `storage`, or the
+/// file's own text when it has nothing to blank (a .db of 7 MB is not copied; issue 18).
+const std::string& blank(SourceManager& sources, Diagnostics& diags, std::uint32_t file,
+                         std::string& storage) {
+  const std::string& text = sources.text(file);
+  if (!detail::has_comment_or_bom(text)) return text;
   std::vector<detail::ScanError> errors;
-  std::string text = detail::blank_comments(sources.text(file), errors);
+  storage = detail::blank_comments(text, errors);
   for (const auto& e : errors) diags.error(sources.locate(file, e.offset), e.message);
-  return text;
+  return storage;
 }
 
 }  // namespace
@@ -53,9 +57,11 @@ using PieceTaker = std::function<void(ast::Database&, bool, bool, std::size_t)>;
 /// `piece_atoms` atoms (and at the end of each database).
 void parse_db_pieces(std::uint32_t file, SourceManager& sources, Diagnostics& diags,
                      std::size_t piece_atoms, const PieceTaker& take) {
-  const std::string blanked = blank(sources, diags, file);
+  std::string storage;
+  const std::string& blanked = blank(sources, diags, file, storage);
+  // Blanking keeps every byte offset and newline: the file's own line starts serve.
   ParseContext pc{blanked.data(),   file,    &sources,
-                  Dialect::Alchemy, nullptr, detail::line_starts(blanked)};
+                  Dialect::Alchemy, nullptr, sources.line_starts(file)};
   const std::vector<StatementRange> ranges = detail::split_db_statements(blanked);
   ast::Database piece;
   piece.loc = sources.locate(file, 0);
@@ -152,9 +158,11 @@ std::optional<std::vector<ast::QueryItem>> parse_query_text(const std::string& n
                                                             SourceManager& sources,
                                                             Diagnostics& diags) {
   std::uint32_t file = sources.add(name, std::move(text));
-  const std::string blanked = blank(sources, diags, file);
+  std::string storage;
+  const std::string& blanked = blank(sources, diags, file, storage);
+  // Blanking keeps every byte offset and newline: the file's own line starts serve.
   ParseContext pc{blanked.data(),   file,    &sources,
-                  Dialect::Alchemy, nullptr, detail::line_starts(blanked)};
+                  Dialect::Alchemy, nullptr, sources.line_starts(file)};
   std::vector<ast::QueryItem> out;
   for (StatementRange r : detail::split_db_statements(blanked)) {
     if (auto e = detail::check_db_statement(blanked, r)) {

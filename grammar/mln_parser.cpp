@@ -426,8 +426,8 @@ void parse_source(MlnState& st, std::uint32_t file, const fs::path& dir, int dep
   for (const auto& e : scan_errors) st.diags.error(st.sources.locate(file, e.offset), e.message);
 
   std::vector<detail::PendingWarning> warnings;
-  ParseContext pc{text.data(),        file,      &st.sources,
-                  st.options.dialect, &warnings, detail::line_starts(text)};
+  const std::vector<std::uint32_t> lines = detail::line_starts(text);
+  ParseContext pc{text.data(), file, &st.sources, st.options.dialect, &warnings, lines};
   for (StatementRange r : detail::split_mln_statements(text)) {
     if (text[r.begin] == '#') {
       handle_directive(st, file, text, r, dir, depth);

@@ -91,6 +91,7 @@ std::vector<LineInfo> line_infos(std::string_view s, bool with_connectives) {
 std::vector<StatementRange> split(std::string_view s, bool with_connectives) {
   std::vector<LineInfo> lines = line_infos(s, with_connectives);
   std::vector<StatementRange> out;
+  out.reserve(lines.size());  // at most one statement a line (a .db: nearly always one)
   std::size_t n = lines.size();
   std::size_t i = 0;
   while (i < n) {
@@ -150,6 +151,15 @@ std::size_t ident_tail(std::string_view s, std::size_t k, std::size_t end) {
 }
 
 }  // namespace
+
+bool has_comment_or_bom(std::string_view text) {
+  for (std::size_t i = text.find_first_of("/\xEF"); i != std::string_view::npos;
+       i = text.find_first_of("/\xEF", i + 1)) {
+    if (text[i] == '\xEF') return true;
+    if (i + 1 < text.size() && (text[i + 1] == '/' || text[i + 1] == '*')) return true;
+  }
+  return false;
+}
 
 std::string blank_comments(std::string_view text, std::vector<ScanError>& errors) {
   std::string out(text);

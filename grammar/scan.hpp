@@ -26,6 +26,9 @@ struct ScanError {
 /// Quoted strings are respected ("a//b" is not a comment). An unterminated `/*` is reported at
 /// the `/*` and blanks the rest of the text.
 std::string blank_comments(std::string_view text, std::vector<ScanError>& errors);
+/// False when blank_comments would return the text unchanged and without errors: no `//`, no
+/// `/*` and no UTF-8 byte order mark anywhere (also inside quotes: then it may say true).
+bool has_comment_or_bom(std::string_view text);
 
 /// A statement: the byte range [begin, end) of the blanked text (may span several lines).
 struct StatementRange {

@@ -2,6 +2,7 @@
 /// Source files held in memory for diagnostics: names, texts, and line lookup.
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,15 +31,25 @@ class SourceManager {
   [[nodiscard]] const std::string& text(std::uint32_t file) const { return files_.at(file).text; }
   /// The text of a 1-based line without its newline; empty when out of range.
   [[nodiscard]] std::string_view line(std::uint32_t file, std::uint32_t line) const;
+  /// Byte offsets of the file's line starts (the first is 0); empty for a file of 4 GiB or more.
+  [[nodiscard]] std::span<const std::uint32_t> line_starts(std::uint32_t file) const {
+    return files_.at(file).line_starts;
+  }
   /// Converts a byte offset into the file to a location.
   [[nodiscard]] SourceLoc locate(std::uint32_t file, std::size_t offset) const;
   [[nodiscard]] std::size_t size() const { return files_.size(); }
+  /// Frees a file's text and line index; its name stays. Its lines are empty from then on and
+  /// offsets into it locate nowhere (line 0): for files nothing will be located in any more.
+  void release_text(std::uint32_t file);
 
  private:
   struct File {
     std::string name;
     std::string text;
-    std::vector<std::size_t> line_starts;  // byte offset of each line start
+    // Byte offset of each line start: 4 bytes a line (a .db of 330,000 lines kept 2.6 MB in
+    // 8-byte offsets; issue 18), 8 in wide_line_starts for a file of 4 GiB or more.
+    std::vector<std::uint32_t> line_starts;
+    std::vector<std::size_t> wide_line_starts;
   };
   std::vector<File> files_;
 };

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <limits>
 #include <string_view>
 
 #include "grammar/scan.hpp"
@@ -122,10 +123,11 @@ bool run(const ParseContext& pc, const char* first, const char* last, Rule const
 
 }  // namespace
 
-std::vector<std::size_t> line_starts(std::string_view text) {
-  std::vector<std::size_t> out{0};
+std::vector<std::uint32_t> line_starts(std::string_view text) {
+  if (text.size() >= std::numeric_limits<std::uint32_t>::max()) return {};
+  std::vector<std::uint32_t> out{0};
   for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '\n') out.push_back(i + 1);
+    if (text[i] == '\n') out.push_back(static_cast<std::uint32_t>(i + 1));
   }
   return out;
 }

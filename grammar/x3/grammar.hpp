@@ -11,6 +11,7 @@
 ///    offending byte, with a message in words ("expected ')' to close '(' opened at 3:7").
 
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -44,9 +45,9 @@ struct ParseContext {
   Dialect dialect = Dialect::Alchemy;
   std::vector<PendingWarning>* warnings = nullptr;
 
-  /// Byte offsets of the line starts of the text (from line_starts()); when empty, loc() asks
-  /// the SourceManager.
-  std::vector<std::size_t> lines;
+  /// Byte offsets of the line starts of the text (from line_starts(), or the SourceManager's
+  /// when the text has the file's lines); when empty, loc() asks the SourceManager. Not owned.
+  std::span<const std::uint32_t> lines;
   mutable std::size_t hint = 0;  ///< index into lines of the last lookup (positions mostly grow)
   /// Current nesting of formulas/terms/weights (guards the recursive descent's stack).
   mutable int depth = 0;
@@ -64,7 +65,8 @@ struct ParseContext {
 };
 
 /// Byte offsets at which the lines of `text` start (for ParseContext::lines).
-std::vector<std::size_t> line_starts(std::string_view text);
+/// Empty for a text of 4 GiB or more (ParseContext::loc then asks the SourceManager).
+std::vector<std::uint32_t> line_starts(std::string_view text);
 
 /// `type = {A, B}` / `t = {1,...,20}`.
 bool parse_domain(const ParseContext& ctx, const char* first, const char* last,

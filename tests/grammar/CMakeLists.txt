@@ -1,5 +1,6 @@
 # Grammar tests (mirror grammar/): constructs, precedence, errors, printing, corpus.
 ksmc_add_test(grammar_scan_test SOURCES scan_test.cpp LIBS ksmc::grammar)
+ksmc_add_test(grammar_source_test SOURCES source_test.cpp LIBS ksmc::grammar)
 ksmc_add_test(grammar_mln_parser_test SOURCES mln_parser_test.cpp LIBS ksmc::grammar)
 ksmc_add_test(grammar_mln_errors_test SOURCES mln_errors_test.cpp LIBS ksmc::grammar)
 ksmc_add_test(grammar_db_parser_test SOURCES db_parser_test.cpp LIBS ksmc::grammar)

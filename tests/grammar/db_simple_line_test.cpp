@@ -23,7 +23,8 @@ struct Outcome {
 Outcome read_both(const std::string& line) {
   SourceManager sources;
   const std::uint32_t file = sources.add("t.db", line);
-  ParseContext pc{line.data(), file, &sources, Dialect::Alchemy, nullptr, line_starts(line)};
+  const std::vector<std::uint32_t> lines = line_starts(line);
+  ParseContext pc{line.data(), file, &sources, Dialect::Alchemy, nullptr, lines};
   Outcome o;
   const char* first = line.data();
   const char* last = line.data() + line.size();

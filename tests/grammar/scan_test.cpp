@@ -16,6 +16,20 @@ std::vector<std::string> statements(const std::string& text) {
   return out;
 }
 
+TEST(Scan, HasCommentOrBomSaysWhenBlankingChangesNothing) {
+  for (const std::string text : {"p(A)\nq(B)\n", "w(1/2)", "a/b", ""}) {
+    std::vector<ScanError> errors;
+    EXPECT_FALSE(has_comment_or_bom(text)) << text;
+    EXPECT_EQ(blank_comments(text, errors), text);
+  }
+  EXPECT_TRUE(has_comment_or_bom("p(A) // x"));
+  EXPECT_TRUE(has_comment_or_bom("p(A) /* x */"));
+  EXPECT_TRUE(has_comment_or_bom("\xEF\xBB\xBFp(A)"));
+  EXPECT_TRUE(
+      has_comment_or_bom("p(A)\n/"
+                         "/"));
+}
+
 TEST(Scan, BlankCommentsKeepsOffsets) {
   std::vector<ScanError> errors;
   std::string text = "a // x\nb /* y\nz */ c \"//q\"\n";
