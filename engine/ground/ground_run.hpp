@@ -15,41 +15,44 @@
 
 namespace ksmc::engine::detail {
 
-/// The evidence atoms by (predicate, key): positions into the database's atoms (a
-/// PositionIndex, instead of a hash-map node of about 40 bytes an atom; issue 18). An atom's key
-/// is recomputed when probed.
+/// The evidence atoms by (predicate, key): their positions in the database's atoms (a
+/// PositionIndex, instead of a hash-map node of about 40 bytes an atom; issue 18), with each
+/// stored atom's predicate, key and location, so that the locations outlive the database's atoms
+/// (ground() of a Database&& frees them once they are in the atom table).
 class EvidenceIndex {
  public:
   static constexpr std::uint32_t kNone = PositionIndex::kNone;
-  EvidenceIndex(const ModelAtoms& atoms, const Database& db)
-      : atoms_(&atoms), db_(&db), slots_(db.atoms.size()) {}
-  /// Index of the stored evidence atom p(key), or kNone.
+  explicit EvidenceIndex(std::size_t atoms)
+      : slots_(atoms), preds_(atoms), keys_(atoms), locs_(atoms) {}
+  /// Position of the stored evidence atom p(key), or kNone.
   [[nodiscard]] std::uint32_t find(PredId p, std::uint64_t key) const {
-    return slots_.find(hash(p, key), [&](std::uint32_t i) {
-      const EvidenceAtom& a = db_->atoms[i];
-      return a.pred == p && atoms_->key(p, a.args) == key;
-    });
+    return slots_.find(hash(p, key),
+                       [&](std::uint32_t i) { return preds_[i] == p && keys_[i] == key; });
   }
-  /// Stores db.atoms[i] as p(key) (not stored yet).
-  void insert(PredId p, std::uint64_t key, std::uint32_t i) {
-    slots_.insert(hash(p, key), i, [this](std::uint32_t j) {
-      const EvidenceAtom& a = db_->atoms[j];
-      return hash(a.pred, atoms_->key(a.pred, a.args));
-    });
+  /// Stores the atom at position i as p(key) (not stored yet), given at `loc`.
+  void insert(PredId p, std::uint64_t key, std::uint32_t i, SourceLoc loc) {
+    preds_[i] = p;
+    keys_[i] = key;
+    locs_[i] = loc;
+    slots_.insert(hash(p, key), i, [this](std::uint32_t j) { return hash(preds_[j], keys_[j]); });
   }
+  /// Location of the stored atom at position i.
+  [[nodiscard]] SourceLoc loc(std::uint32_t i) const { return locs_[i]; }
 
  private:
   static std::size_t hash(PredId p, std::uint64_t key) {
     std::uint64_t h = (key ^ (std::uint64_t{index(p)} << 40)) * 0x9E3779B97F4A7C15ull;
     return static_cast<std::size_t>(h ^ (h >> 31));
   }
-  const ModelAtoms* atoms_;
-  const Database* db_;
   PositionIndex slots_;
+  std::vector<PredId> preds_;
+  std::vector<std::uint64_t> keys_;
+  std::vector<SourceLoc> locs_;
 };
 
 struct GroundRun {
   const Model& model;
+  /// Read by load_evidence only: a consuming ground() frees its atoms after that phase.
   const Database& db;
   const GroundOptions& options;
   grammar::Diagnostics& diags;

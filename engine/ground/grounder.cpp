@@ -72,7 +72,7 @@ std::string GroundRun::atom_text(PredId p, std::uint64_t key) const {
 
 SourceLoc GroundRun::evidence_loc(PredId p, std::uint64_t key) const {
   const std::uint32_t i = evidence_at.find(p, key);
-  return i == EvidenceIndex::kNone ? SourceLoc{} : db.atoms[i].loc;
+  return i == EvidenceIndex::kNone ? SourceLoc{} : evidence_at.loc(i);
 }
 
 // Phases of one run, in grounder_phases.cpp.
@@ -167,6 +167,19 @@ std::optional<GroundNetwork> Grounder::ground(const Database& db,
                                               const std::vector<QueryPattern>& query,
                                               const GroundOptions& options,
                                               grammar::Diagnostics& diags) const {
+  return ground_impl(db, nullptr, query, options, diags);
+}
+
+std::optional<GroundNetwork> Grounder::ground(Database&& db, const std::vector<QueryPattern>& query,
+                                              const GroundOptions& options,
+                                              grammar::Diagnostics& diags) const {
+  return ground_impl(db, &db, query, options, diags);
+}
+
+std::optional<GroundNetwork> Grounder::ground_impl(const Database& db, Database* consume,
+                                                   const std::vector<QueryPattern>& query,
+                                                   const GroundOptions& options,
+                                                   grammar::Diagnostics& diags) const {
   const auto t0 = std::chrono::steady_clock::now();
   const Model& model = *impl_->model;
   if (std::string bad = options.validate(); !bad.empty()) {
@@ -191,13 +204,16 @@ std::optional<GroundNetwork> Grounder::ground(const Database& db,
   detail::QueryMatcher matcher(model, query);
   detail::NetworkBuilder builder(table, net, matcher, options.max_clauses_per_grounding);
   detail::GroundRun run{
-      model, db, options, diags, table, builder, net, detail::EvidenceIndex(impl_->atoms, db), {}};
+      model, db, options, diags, table, builder, net, detail::EvidenceIndex(db.atoms.size()), {}};
   run.fixed_count.assign(model.predicates.size(), 0);
 
   std::vector<std::pair<PredId, std::uint64_t>> soft;
   std::vector<double> soft_p;
   detail::stop_if_asked(run, "evidence");
   if (!detail::load_evidence(run, soft, soft_p)) return std::nullopt;
+  // The table holds the evidence now, the index its locations (issue 18: a .db of 330,000 atoms
+  // is 34 MB of EvidenceAtoms, a third of the peak memory).
+  if (consume != nullptr) std::vector<EvidenceAtom>().swap(consume->atoms);
   detail::stop_if_asked(run, "mutex blocks");
   if (!detail::fix_mutex_blocks(run)) return std::nullopt;
   detail::stop_if_asked(run, "query atoms");
@@ -232,6 +248,12 @@ std::optional<GroundNetwork> ground(const Model& model, const Database& db,
                                     const std::vector<QueryPattern>& query,
                                     const GroundOptions& options, grammar::Diagnostics& diags) {
   return Grounder(model).ground(db, query, options, diags);
+}
+
+std::optional<GroundNetwork> ground(const Model& model, Database&& db,
+                                    const std::vector<QueryPattern>& query,
+                                    const GroundOptions& options, grammar::Diagnostics& diags) {
+  return Grounder(model).ground(std::move(db), query, options, diags);
 }
 
 std::string atom_name(const Model& model, const GroundNetwork& net, AtomId atom) {

@@ -95,8 +95,18 @@ class Grounder {
                                                     const std::vector<QueryPattern>& query,
                                                     const GroundOptions& options,
                                                     grammar::Diagnostics& diags) const;
+  /// The same, but db.atoms are freed once the evidence is in the grounder's own tables (db is
+  /// left with no atoms): a large .db's atoms need not live beside the network (issue 18).
+  [[nodiscard]] std::optional<GroundNetwork> ground(Database&& db,
+                                                    const std::vector<QueryPattern>& query,
+                                                    const GroundOptions& options,
+                                                    grammar::Diagnostics& diags) const;
 
  private:
+  [[nodiscard]] std::optional<GroundNetwork> ground_impl(const Database& db, Database* consume,
+                                                         const std::vector<QueryPattern>& query,
+                                                         const GroundOptions& options,
+                                                         grammar::Diagnostics& diags) const;
   std::unique_ptr<detail::GrounderModel> impl_;
 };
 
@@ -117,6 +127,10 @@ class Grounder {
 /// sign-normalized (w < 0: stored as !F with -w, w added to log_constant). Soft evidence is a
 /// unit feature with weight log(p / (1 - p)), source GroundFeature::kSoftEvidence.
 std::optional<GroundNetwork> ground(const Model& model, const Database& db,
+                                    const std::vector<QueryPattern>& query,
+                                    const GroundOptions& options, grammar::Diagnostics& diags);
+/// The same; db.atoms are freed during grounding (Grounder::ground of a Database&&).
+std::optional<GroundNetwork> ground(const Model& model, Database&& db,
                                     const std::vector<QueryPattern>& query,
                                     const GroundOptions& options, grammar::Diagnostics& diags);
 

@@ -49,7 +49,7 @@ bool load_evidence(GroundRun& run, std::vector<std::pair<PredId, std::uint64_t>>
       ok = false;
       continue;
     }
-    run.evidence_at.insert(p, key, static_cast<std::uint32_t>(i));
+    run.evidence_at.insert(p, key, static_cast<std::uint32_t>(i), ea.loc);
     run.table.set(p, key, state);
     run.table.add_explicit(p, key);
     if (state != kStateUnknown) ++run.fixed_count[index(p)];

@@ -35,7 +35,10 @@ struct ChainRecord {
   // Per tracked position: sums of (value - shift) and its square, shift = the first kept value
   // (values near 1 - 1e-8 would lose their variance to cancellation in plain sums of squares).
   std::vector<double> shift, sum, sumsq;
-  std::vector<double> batch;  // kMaxBatches x diagnosed: sums over each batch
+  // kMaxBatches x diagnosed: sums over each batch of (value - shift), in float: 40 batches of
+  // 44,806 atoms in doubles were 14 MB a chain (issue 18). Sums of deviations keep the digits
+  // that the variance of the batch means needs (values near 1 - 1e-8 deviate by ~1e-9).
+  std::vector<float> batch;
   std::vector<double> diag_values;
   std::uint32_t full = 0;  // completed batches
   std::uint64_t batch_size = 1, in_batch = 0;
@@ -52,8 +55,8 @@ struct ChainRecord {
   }
 
   void add_to_batch(std::span<const double> values) {
-    double* row = batch.data() + static_cast<std::size_t>(full) * values.size();
-    for (std::size_t j = 0; j < values.size(); ++j) row[j] += values[j];
+    float* row = batch.data() + static_cast<std::size_t>(full) * values.size();
+    for (std::size_t j = 0; j < values.size(); ++j) row[j] += static_cast<float>(values[j]);
     if (++in_batch < batch_size) return;
     in_batch = 0;
     if (++full < kMaxBatches) return;
@@ -63,7 +66,7 @@ struct ChainRecord {
         batch[b * d + j] = batch[2 * b * d + j] + batch[(2 * b + 1) * d + j];
       }
     }
-    std::fill(batch.begin() + static_cast<std::ptrdiff_t>(kMaxBatches / 2 * d), batch.end(), 0.0);
+    std::fill(batch.begin() + static_cast<std::ptrdiff_t>(kMaxBatches / 2 * d), batch.end(), 0.0F);
     full = kMaxBatches / 2;
     batch_size *= 2;
   }
@@ -73,11 +76,11 @@ struct ChainRecord {
     if (full < 2) return 0;
     const auto bs = static_cast<double>(batch_size);
     double m = 0;
-    for (std::uint32_t b = 0; b < full; ++b) m += batch[b * d + j] / bs;
+    for (std::uint32_t b = 0; b < full; ++b) m += static_cast<double>(batch[b * d + j]) / bs;
     m /= full;
     double s = 0;
     for (std::uint32_t b = 0; b < full; ++b) {
-      const double x = batch[b * d + j] / bs - m;
+      const double x = static_cast<double>(batch[b * d + j]) / bs - m;
       s += x * x;
     }
     return s / (full - 1);
@@ -180,8 +183,26 @@ Figures diagnose(const std::vector<ChainRecord>& records, std::span<const std::u
       ess += ess_k;
       pooled_var += nk * nk * s2 / ess_k;
     }
-    double se = std::sqrt(pooled_var) / total;
-    if (with_samples >= 2) se = std::max(se, std::sqrt(b_over_n / with_samples));
+    const double within_se = std::sqrt(pooled_var) / total;
+    const double between_se = with_samples >= 2 ? std::sqrt(b_over_n / with_samples) : 0.0;
+    const double se = std::max(within_se, between_se);
+    // When the spread of the chain means sets the standard error (constant chains that
+    // disagree, stuck chains), it sets the sample size too, ESS = variance / se^2: a stuck atom
+    // shows an ESS near the number of chains, not of samples.
+    if (between_se > within_se && b_over_n > 1e-12) {
+      double mean_all = 0, spread = 0;
+      for (const ChainRecord& rec : records) {
+        if (rec.kept > 0) mean_all += static_cast<double>(rec.kept) * rec.mean(p);
+      }
+      mean_all /= total;
+      for (const ChainRecord& rec : records) {
+        if (rec.kept == 0) continue;
+        const double off = rec.mean(p) - mean_all;
+        spread += static_cast<double>(rec.kept) * ((rec.kept >= 2 ? rec.var(p) : 0.0) + off * off);
+      }
+      ess = std::min(ess, spread / total / (se * se));
+      varies = true;
+    }
     d.ess = ess;
     d.std_error = se;
     if (varies) min_ess = std::min(min_ess, ess);
@@ -237,7 +258,7 @@ SamplingOutcome run_chains(const SamplerOptions& options, std::size_t num_atoms,
     rec.shift.assign(tracked.size(), 0.0);
     rec.sum.assign(tracked.size(), 0.0);
     rec.sumsq.assign(tracked.size(), 0.0);
-    rec.batch.assign(static_cast<std::size_t>(kMaxBatches) * nd, 0.0);
+    rec.batch.assign(static_cast<std::size_t>(kMaxBatches) * nd, 0.0F);
     rec.diag_values.assign(nd, 0.0);
     rec.batch_size = std::max<std::uint64_t>(1, min_kept / kMaxBatches);
     try {
@@ -276,7 +297,9 @@ SamplingOutcome run_chains(const SamplerOptions& options, std::size_t num_atoms,
           rec.sum[t] += v;
           rec.sumsq[t] += v * v;
         }
-        for (std::size_t j = 0; j < nd; ++j) rec.diag_values[j] = cur[tracked[diag_pos[j]]];
+        for (std::size_t j = 0; j < nd; ++j) {
+          rec.diag_values[j] = cur[tracked[diag_pos[j]]] - rec.shift[diag_pos[j]];
+        }
         rec.add_to_batch(rec.diag_values);
         ++rec.kept;
       }

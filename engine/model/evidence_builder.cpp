@@ -44,14 +44,14 @@ EvidenceAtom::Truth truth_of(ast::EvidenceAtom::Truth t) {
 }
 
 /// Hash of an evidence atom's identity, (predicate, arguments).
-std::size_t atom_hash(PredId pred, const std::vector<ConstId>& args) {
+std::size_t atom_hash(PredId pred, std::span<const ConstId> args) {
   std::uint64_t h = 0x9E3779B97F4A7C15ull ^ index(pred);
   for (ConstId c : args) h = (h ^ index(c)) * 0x100000001B3ull;
   return static_cast<std::size_t>(h ^ (h >> 29));
 }
 
 std::string atom_text_of(const BuildContext& ctx, const PredicateInfo& info,
-                         const std::vector<ConstId>& args) {
+                         std::span<const ConstId> args) {
   std::vector<std::string> names;
   names.reserve(args.size());
   for (ConstId c : args) names.push_back(ctx.model.constants.name(c));
@@ -71,7 +71,7 @@ bool check_mutex(BuildContext& ctx, const Database& db) {
     {
       // The block: the other arguments fixed, every marked argument free (Alchemy's
       // zzcreateBlocks: one block per assignment of the unmarked arguments).
-      std::vector<ConstId> key = a.args;
+      std::vector<ConstId> key = a.args.to_vector();
       for (std::size_t pos = 0; pos < info.arity(); ++pos) {
         if (info.arg_constraints[pos] != ArgConstraint::None) key[pos] = invalid_id<ConstId>();
       }
@@ -254,7 +254,7 @@ void DatabaseBuilder::add(const ast::Database& db) {
       const double degree = atom.soft_probability                     ? *atom.soft_probability
                             : atom.truth == EvidenceAtom::Truth::True ? 1.0
                                                                       : 0.0;
-      ctx.fuzzy_degrees[index(*p)].emplace_back(atom.args, degree);
+      ctx.fuzzy_degrees[index(*p)].emplace_back(atom.args.to_vector(), degree);
       continue;
     }
     if (const std::uint32_t same = find(atom); same != kNoAtom) {

@@ -3,12 +3,16 @@
 /// built from the AST by engine/model/builder.hpp. Owns its data (no pointers into the AST);
 /// locations are grammar::SourceLoc so diagnostics can point at the source.
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <unordered_map>
 #include <vector>
+
+#include <boost/container/small_vector.hpp>
 
 #include "engine/ids.hpp"
 #include "grammar/source.hpp"
@@ -151,11 +155,27 @@ struct Model {
 };
 
 /// One evidence literal over constants.
+/// The constants of an evidence atom: up to two in place, more on the heap. A .db of 330,000
+/// atoms of arity 2 spent 10.5 MB on allocations of 8 bytes (issue 18). A contiguous range
+/// (converts to a span, which Boost's small_vector alone does not).
+class AtomArgs : public boost::container::small_vector<ConstId, 2> {
+ public:
+  using small_vector::small_vector;
+  AtomArgs() = default;
+  AtomArgs(const std::vector<ConstId>& v)  // NOLINT(google-explicit-constructor): as a vector
+      : small_vector(v.begin(), v.end()) {}
+  operator std::span<const ConstId>() const {  // NOLINT(google-explicit-constructor)
+    return {data(), size()};
+  }
+  [[nodiscard]] std::vector<ConstId> to_vector() const { return {begin(), end()}; }
+  friend bool operator==(const AtomArgs& a, const AtomArgs& b) { return std::ranges::equal(a, b); }
+};
+
 struct EvidenceAtom {
   enum class Truth : std::uint8_t { True, False, Unknown };
   PredId pred{};
-  std::vector<ConstId> args;
-  Truth truth = Truth::True;
+  Truth truth = Truth::True;  // beside pred: 72 bytes an atom, not 80
+  AtomArgs args;
   std::optional<double> soft_probability;  ///< ProbCog soft evidence `0.7 p(A)`; truth Unknown
   SourceLoc loc;
 };

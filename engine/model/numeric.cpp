@@ -42,7 +42,7 @@ class TruthIndex {
   }
 
  private:
-  static std::string key(PredId p, const std::vector<ConstId>& args) {
+  static std::string key(PredId p, std::span<const ConstId> args) {
     std::string k = std::to_string(index(p));
     for (ConstId c : args) k += ',' + std::to_string(index(c));
     return k;

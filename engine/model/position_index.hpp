@@ -1,8 +1,9 @@
 #pragma once
 /// An index of the elements of an array the caller owns, by a hash of each element: the slots
 /// hold positions into the array (4 bytes a slot), open addressing with linear probing, at most
-/// half full. Used where a hash map holding a copy of every key cost too much memory (the
-/// evidence atoms of a database while it is built, and while it is grounded; issue 18).
+/// two thirds full (half full, 330,000 evidence atoms took 4 MB of slots, now 2 MB). Used where a
+/// hash map holding a copy of every key cost too much memory (the evidence atoms of a database
+/// while it is built, and while it is grounded; issue 18).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -16,7 +17,7 @@ class PositionIndex {
   /// Room for `expected` positions before the slots grow.
   explicit PositionIndex(std::size_t expected = 0) {
     std::size_t n = 16;
-    while (n < 2 * expected) n *= 2;
+    while (2 * n < 3 * expected) n *= 2;
     slots_.assign(n, kNone);
   }
 
@@ -31,11 +32,11 @@ class PositionIndex {
     }
   }
 
-  /// Stores position `i` (not stored yet) under `hash`. When the slots would be over half full
-  /// they double, and the stored positions are placed again by `hash_of(position)`.
+  /// Stores position `i` (not stored yet) under `hash`. When the slots would be over two thirds
+  /// full they double, and the stored positions are placed again by `hash_of(position)`.
   template <class HashOf>
   void insert(std::size_t hash, std::uint32_t i, HashOf hash_of) {
-    if (2 * (size_ + 1) > slots_.size()) {
+    if (3 * (size_ + 1) > 2 * slots_.size()) {
       std::vector<std::uint32_t> old(2 * slots_.size(), kNone);
       old.swap(slots_);
       for (std::uint32_t j : old) {

@@ -145,6 +145,30 @@ TEST(GrounderHard, ViolationNamesFormulaAndGrounding) {
       << g.errors;
 }
 
+// ground() of a Database&& frees the atoms once they are in the grounder's tables (issue 18):
+// the same network, and the messages still name the evidence's locations.
+TEST(GrounderHard, ConsumingTheDatabaseGivesTheSameNetworkAndLocations) {
+  auto m = load_text(kHard, "Smokes(Anna)\nSmokes(Bob)\n!Cancer(Bob)\n?Cancer(Anna)\n");
+  ASSERT_TRUE(m->ok) << m->errors;
+  grammar::Diagnostics diags;
+  Database copy = m->db();
+  EXPECT_FALSE(ground(m->model(), std::move(copy), {}, {}, diags));
+  EXPECT_TRUE(copy.atoms.empty());  // NOLINT(bugprone-use-after-move): freed, as documented
+  const std::string errors = diags.render(m->sources);
+  EXPECT_NE(errors.find("test.db:3:1: note: Cancer(Bob) is false"), std::string::npos) << errors;
+
+  auto ok = load_text(kHard, "Smokes(Anna)\n?Cancer(Anna)\n");
+  ASSERT_TRUE(ok->ok) << ok->errors;
+  grammar::Diagnostics d1, d2;
+  auto kept = ground(ok->model(), ok->db(), {}, {}, d1);
+  Database moved = ok->db();
+  auto freed = ground(ok->model(), std::move(moved), {}, {}, d2);
+  ASSERT_TRUE(kept && freed);
+  EXPECT_EQ(atom_names(ok->model(), *kept), atom_names(ok->model(), *freed));
+  EXPECT_EQ(kept->num_features(), freed->num_features());
+  EXPECT_DOUBLE_EQ(kept->log_constant(), freed->log_constant());
+}
+
 TEST(GrounderHard, ViolationMarksNetworkWhenNotAnError) {
   auto m = load_text(kHard, "Smokes(Anna)\n!Cancer(Anna)\n");
   ASSERT_TRUE(m->ok) << m->errors;
