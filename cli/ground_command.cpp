@@ -88,7 +88,7 @@ int run_ground(const GroundArgs& args) {
 
   std::optional<engine::GroundNetwork> net;
   try {
-    net = engine::ground(model, setup->world, setup->query, setup->options, diags);
+    net = engine::ground(model, std::move(setup->world), setup->query, setup->options, diags);
   } catch (const engine::GroundingStopped& stop) {
     print_diagnostics(diags, sources, kGroundCommand);
     return report_grounding_stopped(kGroundCommand, stop, sources, args.max_seconds);

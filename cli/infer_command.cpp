@@ -16,6 +16,9 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "cli/commands.hpp"
 #include "cli/ground_setup.hpp"
@@ -224,15 +227,30 @@ int run_infer(const InferArgs& args) {
   const auto t_ground = std::chrono::steady_clock::now();
   std::optional<engine::GroundNetwork> net;
   try {
-    net = engine::ground(model, setup->world, setup->query, setup->options, diags);
-    // The network is self-contained: the evidence atoms are not needed any more (issue 18).
-    std::vector<engine::EvidenceAtom>().swap(setup->world.atoms);
+    // The network is self-contained: the evidence atoms are freed as soon as the grounder's
+    // tables hold them (issue 18).
+    net = engine::ground(model, std::move(setup->world), setup->query, setup->options, diags);
   } catch (const engine::GroundingStopped& stop) {
     print_diagnostics(diags, sources, kInferCommand);
     return report_grounding_stopped(kInferCommand, stop, sources, args.sampler.max_seconds);
   }
   print_diagnostics(diags, sources, kInferCommand);
   if (!net || diags.has_errors()) return kBadInput;
+  // Nothing after this is located in the evidence files (later messages point at formulas):
+  // their text (a .db can be 7 MB, and its line index 1.3 MB) is freed before the samplers
+  // start (issue 18).
+  for (std::uint32_t f = 0; f < sources.size(); ++f) {
+    if (std::find(args.in.evidence.begin(), args.in.evidence.end(), sources.name(f)) !=
+        args.in.evidence.end()) {
+      sources.release_text(f);
+    }
+  }
+#if defined(__GLIBC__)
+  // And the heap pages that reading and grounding freed go back to the system before the
+  // sampler threads allocate theirs (glibc keeps them otherwise: 2-5 MB of the peak at 32,000
+  // people of the synthetic smokers).
+  malloc_trim(0);
+#endif
   RunInfo info;
   info.atoms = net->num_atoms();
   info.features = net->num_features();

@@ -84,7 +84,7 @@ std::string format_marginals(const std::vector<ReportedAtom>& atoms,
     for (const ReportedAtom& a : atoms) append_member(marg, a.name, prob(a));
     nlohmann::ordered_json j;
     j["method"] = result.method;
-    j["marginals"] = marg;
+    j["marginals"] = std::move(marg);  // moved, not copied: 54,000 members are 10 MB
     j["samples"] = result.samples;
     j["chains"] = result.chains;
     j["seconds"] = result.seconds;
@@ -110,7 +110,7 @@ std::string format_marginals(const std::vector<ReportedAtom>& atoms,
                        {"std_error", number_or_null(d.std_error)},
                        {"ok", d.ok}});
       }
-      j["diagnostics"] = diag;
+      j["diagnostics"] = std::move(diag);
     }
     j["stopped_early"] = result.stopped_early;
     j["message"] = result.message;
