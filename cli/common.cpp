@@ -112,6 +112,19 @@ std::string unreadable_file(const std::string& path) {
   return {};
 }
 
+std::string check_new_folder(const std::string& dir) {
+  std::error_code ec;
+  const std::filesystem::path p(dir);
+  if (std::filesystem::exists(p, ec)) {
+    if (!std::filesystem::is_directory(p, ec)) return dir + ": exists and is not a folder";
+    if (!std::filesystem::is_empty(p, ec)) return dir + ": folder exists and is not empty";
+  }
+  const std::filesystem::path parent = std::filesystem::absolute(p, ec).parent_path();
+  if (!std::filesystem::is_directory(parent, ec))
+    return dir + ": parent folder " + parent.string() + " does not exist";
+  return {};
+}
+
 std::string write_file_atomically(const std::string& path, const std::string& content) {
   namespace fs = std::filesystem;
   fs::path target(path);

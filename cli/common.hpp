@@ -80,6 +80,10 @@ void add_max_seconds_option(CLI::App& cmd, double& max_seconds, const std::strin
 /// the same way by all of them.
 std::string unreadable_file(const std::string& path);
 
+/// Empty when `dir` may become an output folder (it does not exist, or is an empty folder, and
+/// its parent exists); otherwise why not, naming it.
+std::string check_new_folder(const std::string& dir);
+
 /// Writes `content` to `path` atomically: a temporary file beside it, then rename. Nothing is left
 /// behind on failure. Returns an error message, or empty on success.
 std::string write_file_atomically(const std::string& path, const std::string& content);

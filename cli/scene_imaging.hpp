@@ -28,8 +28,6 @@ void add_scene_model_command(CLI::App& scene_app, Runner& run);
 void add_scene_render_command(CLI::App& scene_app, Runner& run);
 void add_scene_detect_command(CLI::App& scene_app, Runner& run);
 
-/// The output folder must not exist or be empty, and its parent must exist: empty, or why not.
-std::string check_new_folder(const std::string& dir);
 /// Writes the files (name, bytes) into a fresh temporary folder beside `dir`, then renames it to
 /// `dir` (replacing an empty folder): nothing is left behind on failure. Error or empty.
 std::string write_folder(const std::string& dir,

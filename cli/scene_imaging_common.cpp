@@ -20,19 +20,6 @@ void add_scene_imaging_commands(CLI::App& app, Runner& run) {
   add_scene_detect_command(*scene_app, run);
 }
 
-std::string check_new_folder(const std::string& dir) {
-  std::error_code ec;
-  const fs::path p(dir);
-  if (fs::exists(p, ec)) {
-    if (!fs::is_directory(p, ec)) return dir + ": exists and is not a folder";
-    if (!fs::is_empty(p, ec)) return dir + ": folder exists and is not empty";
-  }
-  const fs::path parent = fs::absolute(p, ec).parent_path();
-  if (!fs::is_directory(parent, ec))
-    return dir + ": parent folder " + parent.string() + " does not exist";
-  return {};
-}
-
 std::string write_folder(const std::string& dir,
                          const std::vector<std::pair<std::string, std::string>>& files) {
   std::error_code ec;

@@ -99,20 +99,6 @@ std::string with_flag_names(std::string message) {
   return renamed && message.starts_with("--") ? message : "invalid option: " + message;
 }
 
-/// The output folder must not exist, or be an empty folder.
-std::string check_output_dir(const std::string& dir) {
-  std::error_code ec;
-  const fs::path p(dir);
-  if (fs::exists(p, ec)) {
-    if (!fs::is_directory(p, ec)) return dir + ": exists and is not a folder";
-    if (!fs::is_empty(p, ec)) return dir + ": folder exists and is not empty";
-  }
-  const fs::path parent = fs::absolute(p, ec).parent_path();
-  if (!fs::is_directory(parent, ec))
-    return dir + ": parent folder " + parent.string() + " does not exist";
-  return {};
-}
-
 std::string scene_file_name(std::size_t index) {
   return fmt::format("scene_{:04d}.scene.json", index);
 }
@@ -170,7 +156,7 @@ int run_synth(SynthFlags& f) {
   }
   if (f.count < 1 || f.count > 100000) return error("--count: expected 1..100000");
   if (auto e = f.options.validate(); !e.empty()) return error(with_flag_names(e));
-  if (auto e = check_output_dir(f.output_dir); !e.empty()) return error(e);
+  if (auto e = check_new_folder(f.output_dir); !e.empty()) return error(e);
   std::vector<std::string> names, contents;
   std::size_t objects = 0, hidden = 0, false_estimates = 0, boards = 0, support = 0;
   for (std::size_t i = 0; i < f.count; ++i) {
