@@ -13,16 +13,6 @@
 namespace ksmc::scene {
 namespace {
 
-ObjectDb db_for(const Scene& s) {
-  ObjectDb db;
-  for (std::size_t i = 0; i < s.objects.size(); ++i) {
-    const auto& o = s.objects[i];
-    db.objects.push_back(make_db_object(o.id, o.cls, o.half_extents,
-                                        procedural_faces(o.half_extents, 20 + i, 1000), {}));
-  }
-  return db;
-}
-
 DetectInput input_of(const Scene& s, const Rendering& r) {
   DetectInput in;
   in.rig = s;
@@ -38,7 +28,7 @@ double angle_deg(const Pose& a, const Pose& b) {
 
 void expect_found(bool rgbd) {
   const Scene s = testing::imaging_scene(rgbd);
-  const ObjectDb db = db_for(s);
+  const ObjectDb db = testing::procedural_db(s, 20);
   const Rendering r = render_scene(s, db, {});
   const DetectInput in = input_of(s, r);
   const Detection det = detect_objects(in, db, {});
@@ -118,7 +108,7 @@ TEST(Detect, ChecksImagesAgainstTheCalibration) {
 
 TEST(Detect, BlankImagesFindNothingAndSaySo) {
   const Scene s = testing::imaging_scene(false);
-  const ObjectDb db = db_for(s);
+  const ObjectDb db = testing::procedural_db(s, 20);
   DetectInput in;
   in.rig = s;
   in.colour = {cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 90, 90)),

@@ -11,19 +11,9 @@
 namespace ksmc::scene {
 namespace {
 
-ObjectDb test_db(const Scene& s) {
-  ObjectDb db;
-  for (std::size_t i = 0; i < s.objects.size(); ++i) {
-    const auto& o = s.objects[i];
-    db.objects.push_back(make_db_object(o.id, o.cls, o.half_extents,
-                                        procedural_faces(o.half_extents, 10 + i, 1000), {}));
-  }
-  return db;
-}
-
 TEST(Render, DeterministicForASeedAndNoisy) {
   const Scene s = testing::imaging_scene(false);
-  const ObjectDb db = test_db(s);
+  const ObjectDb db = testing::procedural_db(s, 10);
   RenderOptions o;
   const Rendering a = render_scene(s, db, o), b = render_scene(s, db, o);
   ASSERT_EQ(a.views.size(), 2u);
@@ -39,7 +29,7 @@ TEST(Render, DeterministicForASeedAndNoisy) {
 
 TEST(Render, DepthIsTheNearestSurface) {
   Scene s = testing::imaging_scene(true);
-  const ObjectDb db = test_db(s);
+  const ObjectDb db = testing::procedural_db(s, 10);
   RenderOptions o;
   o.depth_noise = false;
   const Rendering r = render_scene(s, db, o);
@@ -63,7 +53,7 @@ TEST(Render, DepthIsTheNearestSurface) {
 
 TEST(Render, MapsObjectsToDatabaseByClassThenId) {
   Scene s = testing::imaging_scene(false);
-  ObjectDb db = test_db(s);
+  ObjectDb db = testing::procedural_db(s, 10);
   db.objects[1].name = "box";  // the class of both objects
   const auto m = database_objects_of(s, db);
   EXPECT_EQ(m, (std::vector<int>{1, 1}));

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "scene/imaging/object_db.hpp"
 #include "scene/model/scene.hpp"
 
 namespace ksmc::scene::testing {
@@ -53,6 +54,17 @@ inline Scene imaging_scene(bool rgbd) {
   add("1", {0.06, 0.04, 0.08}, -0.05, 0.0, 0.5);
   add("2", {0.05, 0.05, 0.05}, 0.14, 0.05, -0.4);
   return s;
+}
+
+/// A database of the scene's boxes with procedural textures: object i's from seed seed_base + i.
+inline ObjectDb procedural_db(const Scene& s, std::uint64_t seed_base) {
+  ObjectDb db;
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    const auto& o = s.objects[i];
+    db.objects.push_back(make_db_object(o.id, o.cls, o.half_extents,
+                                        procedural_faces(o.half_extents, seed_base + i, 1000), {}));
+  }
+  return db;
 }
 
 }  // namespace ksmc::scene::testing
