@@ -52,7 +52,10 @@ std::string print_weighted(const ast::FormulaDecl& d) {
   }
   if (!d.weight_variable.empty()) out += d.weight_variable + ": ";
   if (d.has_weight) out += (d.fixed ? "@" : "") + print_expr(d.weight) + " ";
-  out += print_formula(d.formula);
+  // An unweighted soft atom alone on its line, `p(x)` or `p()`, would read back as a declaration.
+  const bool bare_atom = !d.has_weight && !d.hard && d.weight_variable.empty() &&
+                         d.formula.kind == ast::Formula::Kind::Atom;
+  out += bare_atom ? "(" + print_formula(d.formula) + ")" : print_formula(d.formula);
   if (d.hard) out += ".";
   return out;
 }

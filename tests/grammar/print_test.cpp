@@ -144,6 +144,7 @@ TEST(Print, FuzzRegressions) {
       for (Dialect d2 : {Dialect::Alchemy, Dialect::Pracmln}) {
         auto second = parse_mln(printed, d2);
         EXPECT_FALSE(second.diags.has_errors()) << e.path() << "\n" << second.rendered;
+        EXPECT_EQ(second.diags.warning_count(), 0u) << e.path() << "\n" << second.rendered;
         EXPECT_EQ(second.file, first.file) << e.path() << " printed as:\n" << printed;
       }
     }
