@@ -34,6 +34,14 @@
 namespace ksmc::cli {
 namespace {
 
+/// Gives the heap pages freed so far back to the system (glibc keeps them otherwise); a
+/// no-op elsewhere.
+void release_free_heap() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
 constexpr const char* kInferCommand = "ksmc infer";
 
 struct InferArgs {
@@ -245,12 +253,10 @@ int run_infer(const InferArgs& args) {
       sources.release_text(f);
     }
   }
-#if defined(__GLIBC__)
   // And the heap pages that reading and grounding freed go back to the system before the
   // sampler threads allocate theirs (glibc keeps them otherwise: 2-5 MB of the peak at 32,000
   // people of the synthetic smokers).
-  malloc_trim(0);
-#endif
+  release_free_heap();
   RunInfo info;
   info.atoms = net->num_atoms();
   info.features = net->num_features();
@@ -333,6 +339,10 @@ int run_infer(const InferArgs& args) {
         r = engine::infer_mcsat(*net, mo);
       }
       progress.clear();
+      // The samplers' memory goes back before the output text is built (8 MB at 44,806
+      // marginals, allocated apart from the heap the samplers freed: 66 -> 74 MB at 32,000
+      // people of the synthetic smokers otherwise).
+      release_free_heap();
       if (std::string bad = bad_marginal(reported, r.marginals); !bad.empty()) {
         print_error(kInferCommand, bad);
         return kBadInput;

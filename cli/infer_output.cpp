@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <string_view>
 #include <utility>
 
 #include "fmt/format.h"
@@ -64,14 +65,52 @@ std::string table(const std::vector<std::pair<std::string, std::string>>& rows,
   return out;
 }
 
-/// Appends a member without looking for one of the same name first, as operator[] on an
-/// ordered_json object does (it compares with every member: writing the 217,000 marginals of
-/// 128,000 synthetic smokers took two minutes; issue 18). For names known to be distinct, as the
-/// reported atoms' are.
-void append_member(nlohmann::ordered_json& object, const std::string& name,
-                   nlohmann::ordered_json value) {
-  object.get_ref<nlohmann::ordered_json::object_t&>().emplace_back(name, std::move(value));
-}
+/// The text of a JSON object as nlohmann's dump(2) lays it out, written member by member: the
+/// marginals and diagnostics of a large network are not built as a document first (at 44,806
+/// atoms that document was 15 MB, the peak of the whole command; issue 18). `depth` is the
+/// object's nesting level in the document.
+class JsonObjectText {
+ public:
+  explicit JsonObjectText(int depth) : depth_(depth) {}
+  /// A member whose value is laid out here (nested objects indented to their depth).
+  void member(std::string_view key, const nlohmann::ordered_json& value) {
+    std::string text = value.dump(2);
+    if (text.find('\n') == std::string::npos) {
+      raw_member(key, text);
+      return;
+    }
+    const std::string nl = "\n" + indent(depth_ + 1);
+    std::string shifted;
+    for (char ch : text) {
+      if (ch == '\n') {
+        shifted += nl;
+      } else {
+        shifted += ch;
+      }
+    }
+    raw_member(key, shifted);
+  }
+  /// A member whose value text is already laid out for this depth.
+  void raw_member(std::string_view key, std::string_view value_text) {
+    out_ += out_.empty() ? "{\n" : ",\n";
+    out_ += indent(depth_ + 1);
+    out_ += nlohmann::json(std::string(key)).dump();
+    out_ += ": ";
+    out_ += value_text;
+  }
+  [[nodiscard]] std::string finish() && {
+    if (out_.empty()) return "{}";
+    out_ += "\n" + indent(depth_) + "}";
+    return std::move(out_);
+  }
+
+ private:
+  static std::string indent(int depth) {
+    return std::string(static_cast<std::size_t>(depth) * 2, ' ');
+  }
+  int depth_;
+  std::string out_;
+};
 
 }  // namespace
 
@@ -80,42 +119,43 @@ std::string format_marginals(const std::vector<ReportedAtom>& atoms,
                              int precision, const RunInfo& info) {
   auto prob = [&](const ReportedAtom& a) { return result.marginals[a.atom]; };
   if (format == "json") {
-    nlohmann::ordered_json marg = nlohmann::ordered_json::object();
-    for (const ReportedAtom& a : atoms) append_member(marg, a.name, prob(a));
-    nlohmann::ordered_json j;
-    j["method"] = result.method;
-    j["marginals"] = std::move(marg);  // moved, not copied: 54,000 members are 10 MB
-    j["samples"] = result.samples;
-    j["chains"] = result.chains;
-    j["seconds"] = result.seconds;
-    j["rhat"] = number_or_null(result.rhat);
-    j["min_ess"] = number_or_null(result.min_ess);
-    j["max_std_error"] = number_or_null(result.max_std_error);
-    j["converged"] = result.converged;
+    JsonObjectText marg(1);
+    for (const ReportedAtom& a : atoms) marg.raw_member(a.name, nlohmann::json(prob(a)).dump());
+    JsonObjectText j(0);
+    j.member("method", result.method);
+    j.raw_member("marginals", std::move(marg).finish());
+    j.member("samples", result.samples);
+    j.member("chains", result.chains);
+    j.member("seconds", result.seconds);
+    j.member("rhat", number_or_null(result.rhat));
+    j.member("min_ess", number_or_null(result.min_ess));
+    j.member("max_std_error", number_or_null(result.max_std_error));
+    j.member("converged", result.converged);
     if (!result.diagnostics.empty()) {
       std::vector<const std::string*> name_of;
       for (const ReportedAtom& a : atoms) {
         if (a.atom >= name_of.size()) name_of.resize(a.atom + 1, nullptr);
         name_of[a.atom] = &a.name;
       }
-      j["criteria"] = {{"max_rhat", result.criterion_rhat},
-                       {"min_ess", result.criterion_ess},
-                       {"max_std_error", result.criterion_std_error}};
-      nlohmann::ordered_json diag = nlohmann::ordered_json::object();
+      j.member("criteria", nlohmann::ordered_json{{"max_rhat", result.criterion_rhat},
+                                                  {"min_ess", result.criterion_ess},
+                                                  {"max_std_error", result.criterion_std_error}});
+      JsonObjectText diag(1);
       for (const engine::AtomDiagnostics& d : result.diagnostics) {
         if (d.atom >= name_of.size() || name_of[d.atom] == nullptr) continue;
-        append_member(diag, *name_of[d.atom],
-                      {{"rhat", number_or_null(d.rhat)},
-                       {"ess", number_or_null(d.ess)},
-                       {"std_error", number_or_null(d.std_error)},
-                       {"ok", d.ok}});
+        JsonObjectText one(2);
+        one.raw_member("rhat", number_or_null(d.rhat).dump());
+        one.raw_member("ess", number_or_null(d.ess).dump());
+        one.raw_member("std_error", number_or_null(d.std_error).dump());
+        one.raw_member("ok", d.ok ? "true" : "false");
+        diag.raw_member(*name_of[d.atom], std::move(one).finish());
       }
-      j["diagnostics"] = std::move(diag);
+      j.raw_member("diagnostics", std::move(diag).finish());
     }
-    j["stopped_early"] = result.stopped_early;
-    j["message"] = result.message;
-    j["network"] = run_json(info);
-    return j.dump(2) + "\n";
+    j.member("stopped_early", result.stopped_early);
+    j.member("message", result.message);
+    j.member("network", run_json(info));
+    return std::move(j).finish() + "\n";
   }
   std::vector<std::pair<std::string, std::string>> rows;
   for (const ReportedAtom& a : atoms)
@@ -197,22 +237,22 @@ std::string format_map(const std::vector<ReportedAtom>& atoms, const engine::Map
                        const std::string& format, const RunInfo& info) {
   auto value = [&](const ReportedAtom& a) { return result.state[a.atom] != 0; };
   if (format == "json") {
-    nlohmann::ordered_json state = nlohmann::ordered_json::object();
-    for (const ReportedAtom& a : atoms) append_member(state, a.name, value(a));
-    nlohmann::ordered_json j;
-    j["method"] = "map";
-    j["state"] = state;
-    j["cost"] = result.cost;
-    j["hard_violations"] = result.hard_violations;
-    j["flips"] = result.flips;
-    j["polish_flips"] = result.polish_flips;
-    j["lp_bound"] = number_or_null(result.lp_bound);
-    j["optimal"] = result.optimal;
-    j["seconds"] = result.seconds;
-    j["stopped_early"] = result.stopped_early;
-    j["message"] = result.message;
-    j["network"] = run_json(info);
-    return j.dump(2) + "\n";
+    JsonObjectText state(1);
+    for (const ReportedAtom& a : atoms) state.raw_member(a.name, value(a) ? "true" : "false");
+    JsonObjectText j(0);
+    j.member("method", "map");
+    j.raw_member("state", std::move(state).finish());
+    j.member("cost", result.cost);
+    j.member("hard_violations", result.hard_violations);
+    j.member("flips", result.flips);
+    j.member("polish_flips", result.polish_flips);
+    j.member("lp_bound", number_or_null(result.lp_bound));
+    j.member("optimal", result.optimal);
+    j.member("seconds", result.seconds);
+    j.member("stopped_early", result.stopped_early);
+    j.member("message", result.message);
+    j.member("network", run_json(info));
+    return std::move(j).finish() + "\n";
   }
   std::vector<std::pair<std::string, std::string>> rows;
   for (const ReportedAtom& a : atoms) rows.emplace_back(a.name, value(a) ? "true" : "false");

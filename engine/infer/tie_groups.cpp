@@ -101,31 +101,46 @@ std::vector<MirrorPair> find_mirror_pairs(const GroundNetwork& net,
   for (std::uint32_t a : movable) {
     if (net.atom_block(make_id<AtomId>(a)) == GroundNetwork::kNoBlock) ok[a] = 1;
   }
-  std::unordered_map<std::uint64_t, std::uint32_t> clause_of;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
-  for (std::uint32_t f : features) {
-    const GroundFeature& feat = net.feature(f);
-    if (!feat.hard && feat.weight <= 0) continue;  // MC-SAT never enforces these
-    for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) {
-      auto lits = net.clause(c);
-      if (lits.size() != 2) continue;
-      Literal x = lits[0], y = lits[1];
-      if (index(x.atom()) == index(y.atom())) continue;
-      if (index(x.atom()) > index(y.atom())) std::swap(x, y);
-      if (ok[index(x.atom())] == 0 || ok[index(y.atom())] == 0) continue;
-      const std::uint64_t k = pair_key(index(x.atom()), index(y.atom()), x.negated(), y.negated());
-      clause_of.emplace(k, c);
-      keyed.emplace_back(k, c);
+  // The two-literal clauses of movable atoms outside blocks, keyed by their atoms and signs.
+  // A sorted vector rather than a hash map: 16 B a clause, built once (issue 18: the map was
+  // 14 MB of the peak at 32,000 people of the synthetic smokers).
+  auto for_each_binary = [&](auto&& visit) {
+    for (std::uint32_t f : features) {
+      const GroundFeature& feat = net.feature(f);
+      if (!feat.hard && feat.weight <= 0) continue;  // MC-SAT never enforces these
+      for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) {
+        auto lits = net.clause(c);
+        if (lits.size() != 2) continue;
+        Literal x = lits[0], y = lits[1];
+        if (index(x.atom()) == index(y.atom())) continue;
+        if (index(x.atom()) > index(y.atom())) std::swap(x, y);
+        if (ok[index(x.atom())] == 0 || ok[index(y.atom())] == 0) continue;
+        visit(pair_key(index(x.atom()), index(y.atom()), x.negated(), y.negated()), c);
+      }
     }
-  }
+  };
+  std::size_t count = 0;
+  for_each_binary([&](std::uint64_t, std::uint32_t) { ++count; });
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
+  keyed.reserve(count);
+  for_each_binary([&](std::uint64_t k, std::uint32_t c) { keyed.emplace_back(k, c); });
+  // By key, and among equal keys in the order met: a key's partner is the first clause met.
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& l, const auto& r) { return l.first < r.first; });
   std::vector<MirrorPair> out;
-  for (const auto& [k, c] : keyed) {
+  for (std::size_t i = 0; i < keyed.size(); ++i) {
+    const auto [k, c] = keyed[i];
     if ((k & 2u) != 0) continue;  // each pair once: from the clause whose first literal is positive
-    auto it = clause_of.find(k ^ 3u);
-    if (it == clause_of.end()) continue;
+    const std::uint64_t mirror = k ^ 3u;
+    auto it = std::lower_bound(keyed.begin(), keyed.end(), mirror,
+                               [](const auto& e, std::uint64_t key) { return e.first < key; });
+    if (it == keyed.end() || it->first != mirror) continue;
     out.push_back({c, it->second, static_cast<std::uint32_t>(k >> 33),
                    static_cast<std::uint32_t>((k >> 2) & 0x7FFFFFFFu)});
   }
+  // In the order of the clauses met (the samplers' random streams follow this order).
+  std::stable_sort(out.begin(), out.end(),
+                   [](const MirrorPair& l, const MirrorPair& r) { return l.c1 < r.c1; });
   return out;
 }
 
