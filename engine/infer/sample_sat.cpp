@@ -182,21 +182,6 @@ Move SatState::random_move(std::uint32_t x, Rng& rng) const {
   return {x, y};
 }
 
-Move SatState::pair_move(std::uint32_t x, Rng& rng) const {
-  // The pair is drawn from the static clause structure only, so proposing {x, y} from a state
-  // and from the state with both flipped has the same probability: a symmetric proposal.
-  // Atoms in many clauses (Smokes(x) with every Friends(x, y)) are left out of pair moves: their
-  // deltas are expensive and the barriers pair moves cross are between atoms of small clauses.
-  // Also a property of the static structure, so the proposal stays symmetric.
-  // Both tests are in pairable_ (one byte an atom instead of the block and occurrence tables).
-  if (pairable_[x] == 0) return {};
-  auto oc = occ(x);
-  auto lits = net_->clause(oc[rng.below(static_cast<std::uint32_t>(oc.size()))].clause);
-  const std::uint32_t y = index(lits[rng.below(static_cast<std::uint32_t>(lits.size()))].atom());
-  if (y == x || pairable_[y] == 0) return {};
-  return {x, y};
-}
-
 void SatState::walksat_move(Rng& rng, double noise) {
   const std::uint32_t c = unsat_[rng.below(static_cast<std::uint32_t>(unsat_.size()))];
   auto lits = net_->clause(c);
@@ -259,17 +244,87 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
   undo_.clear();
   recording_ = true;
   const auto n = static_cast<std::uint32_t>(movable.size());
+  // The annealing moves are drawn from a stream of their own, kAhead moves before they are
+  // made, from the static structure only (the atom, and for a pair move the clause and the
+  // partner): their memory is asked for in stages as the move comes closer (the atom's
+  // occurrences when drawn, then its clause states and the pair's clause, then the partner's
+  // occurrences, then its clause states), so that the reads of a move overlap those of the next
+  // ones instead of each waiting on memory (issue 18: on large networks a move's cost grew with
+  // the network as the clause states left the caches). The proposal: a uniform atom, and with
+  // probability pair_probability, when the atom is pairable, the pair of it and a uniform literal
+  // of a uniform clause of it (no move when that literal's atom is itself or not pairable).
+  // Pairs are drawn from the static clause structure only, so proposing {x, y} from a state and
+  // from the state with both flipped has the same probability: a symmetric proposal. Atoms in
+  // many clauses (Smokes(x) with every Friends(x, y)) are left out of pair moves: their deltas
+  // are expensive and the barriers pair moves cross are between atoms of small clauses; also a
+  // property of the static structure (pairable_: one byte an atom).
+  struct Planned {
+    std::uint32_t x = kNone, c = kNone, y = kNone;
+    bool pair = false;
+    std::uint64_t bits = 0;
+  };
+  constexpr std::uint32_t kAhead = 32, kMask = kAhead - 1;
+  Rng pick(rng.next());
+  std::array<Planned, kAhead> ahead{};
+  std::uint32_t head = 0;  // the next move's entry
+  const auto draw = [&](Planned& m) {
+    m.x = movable[pick.below(n)];
+    m.pair = pick.chance(p.pair_probability) && pairable_[m.x] != 0;
+    m.bits = pick.next();
+    m.c = m.y = kNone;
+    prefetch_occurrences(m.x);
+  };
+  const auto scaled = [](std::uint32_t bits, std::size_t size) {
+    return static_cast<std::uint32_t>((static_cast<std::uint64_t>(bits) * size) >> 32);
+  };
+  // The stages of a planned move, at kStage[k] annealing moves before it is made.
+  constexpr std::array<std::uint32_t, 3> kStage = {24, 12, 4};
+  const auto prepare = [&](Planned& m, std::size_t stage) {
+    if (stage == 0) {
+      prefetch_clauses(m.x);
+      if (m.pair) {
+        auto oc = occ(m.x);
+        m.c = oc[scaled(static_cast<std::uint32_t>(m.bits >> 32), oc.size())].clause;
+        __builtin_prefetch(net_->clause(m.c).data());
+      }
+    } else if (stage == 1 && m.c != kNone) {
+      auto lits = net_->clause(m.c);
+      m.y = index(lits[scaled(static_cast<std::uint32_t>(m.bits), lits.size())].atom());
+      if (m.y == m.x || pairable_[m.y] == 0) {
+        m.y = kNone;  // no move, as a pair move without a partner always was
+      } else {
+        prefetch_occurrences(m.y);
+      }
+    } else if (stage == 2 && m.y != kNone) {
+      prefetch_clauses(m.y);
+    }
+  };
+  for (std::uint32_t j = 0; j < kAhead; ++j) {
+    draw(ahead[j]);
+    for (std::size_t s = 0; s < kStage.size(); ++s) {
+      if (j <= kStage[s]) prepare(ahead[j], s);
+    }
+  }
   for (std::uint64_t step = 0; step < p.flips; ++step) {
     if (!unsat_.empty() && rng.chance(p.walksat_probability)) {
       walksat_move(rng, p.noise);
     } else {
-      const std::uint32_t x = movable[rng.below(n)];
+      Planned& planned = ahead[head];
+      const std::uint32_t x = planned.x;
+      Move m;
+      if (planned.pair) {
+        if (planned.y != kNone) m = {x, planned.y};
+      } else {
+        m = random_move(x, rng);
+      }
+      draw(planned);
+      head = (head + 1) & kMask;
+      for (std::size_t s = 0; s < kStage.size(); ++s) prepare(ahead[(head + kStage[s]) & kMask], s);
       const auto group =
           ties_ != nullptr ? ties_->group_of_atom(x) : std::span<const std::uint32_t>{};
       if (!group.empty()) {
         group_move(group, rng, accept);
       } else {
-        Move m = rng.chance(p.pair_probability) ? pair_move(x, rng) : random_move(x, rng);
         if (!m.empty()) {
           int d = delta(m);
           if (d <= 0 || (d <= kTable && rng.uniform() < accept[d])) apply(m);

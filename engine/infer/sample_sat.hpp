@@ -182,7 +182,6 @@ class SatState {
   int delta(const Move& m);
   Move make_literal_true(Literal l, Rng& rng) const;
   Move random_move(std::uint32_t atom, Rng& rng) const;
-  Move pair_move(std::uint32_t atom, Rng& rng) const;
   void walksat_move(Rng& rng, double noise);
   /// Flips every atom of `group`, keeping it with the Metropolis probability of the change in
   /// false active clauses at the temperature (accept[d] = e^{-d/T}), undoing it otherwise.
@@ -200,7 +199,7 @@ class SatState {
   }
 
   const GroundNetwork* net_;
-  /// Atoms in more clauses than this are left out of pair moves (see pair_move).
+  /// Atoms in more clauses than this are left out of pair moves (see sample).
   static constexpr std::size_t kMaxPairDegree = 64;
   /// Per atom: 1 when it may take part in a pair move (in no block, in 1 to kMaxPairDegree
   /// clauses), a property of the static structure.

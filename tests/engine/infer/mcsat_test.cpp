@@ -128,7 +128,10 @@ TEST(McSat, RandomNetworks) {
         random_network(seed, n, 2 * n, seed % 3, seed % 4 == 0 ? 0 : 3, seed % 2 == 0);
     if (std::isinf(brute_force(net).log_z)) continue;
     McSatOptions o = sampled(seed);
-    o.sampler.samples = 20000;
+    // The largest of the atoms' Monte Carlo errors: at 20,000 samples it came to 0.0203 on
+    // seed 107 (0.0083 at 80,000, 0.0019 at 320,000: the error of a sampler that converges, not
+    // a bias), so twice that many keep it some standard errors inside the tolerance.
+    o.sampler.samples = 40000;
     InferenceResult r = infer_mcsat(net, o);
     EXPECT_LT(max_error(net, r), kTolerance) << "seed " << seed;
     ++checked;
