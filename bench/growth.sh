@@ -3,7 +3,8 @@
 # synthetic smokers of N people (gen_smoking.py N 10 0.3 1, the generator of smk2000), 1,000
 # samples in one chain. Per size: ground clauses, the whole command's wall and CPU time and peak
 # memory, the sampler's own seconds (JSON "seconds"), and the sampler's cost per sample and
-# clause, with the growth factor to the previous size.
+# clause, with the growth factor to the previous size, and the peak per clause, whole and above the
+# process's own (the peak RSS of `ksmc --version`: the executable and its libraries).
 #   bench/growth.sh [KSMC] [N ...]     (default: build/cli/ksmc 2000 8000 32000 128000)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -15,8 +16,10 @@ gen=$root/tests/data/corpus/synthetic-smokers/gen_smoking.py
 mln=$root/tests/data/corpus/synthetic-smokers/smoking-bench.mln
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-printf '%8s %9s %9s %8s %8s %8s %9s %12s %7s %8s\n' people clauses atoms wall_s cpu_s peak_MB \
-  sampler_s ns/smp/cls growth B/clause
+/usr/bin/time -f '%M' -o "$tmp/base" "$ksmc" --version >/dev/null
+base=$(cat "$tmp/base")
+printf '%8s %9s %9s %8s %8s %8s %9s %12s %7s %8s %8s\n' people clauses atoms wall_s cpu_s peak_MB \
+  sampler_s ns/smp/cls growth B/clause net_B/cl
 prev=""
 for n in "${sizes[@]}"; do
   python3 "$gen" "$n" 10 0.3 1 "$tmp/smk$n.db"
@@ -30,8 +33,9 @@ for n in "${sizes[@]}"; do
   per=$(awk -v s="$sampler" -v c="$clauses" 'BEGIN { printf "%.2f", s * 1e9 / 1000 / c }')
   growth=$([ -n "$prev" ] && awk -v a="$per" -v b="$prev" 'BEGIN { printf "%.2fx", a / b }' || echo "-")
   bpc=$(awk -v r="$rss" -v c="$clauses" 'BEGIN { printf "%.0f", r * 1024 / c }')
-  printf '%8s %9s %9s %8s %8.2f %8.1f %9.3f %12s %7s %8s\n' "$n" "$clauses" "$atoms" "$wall" \
+  net=$(awk -v r="$rss" -v b="$base" -v c="$clauses" 'BEGIN { printf "%.0f", (r - b) * 1024 / c }')
+  printf '%8s %9s %9s %8s %8.2f %8.1f %9.3f %12s %7s %8s %8s\n' "$n" "$clauses" "$atoms" "$wall" \
     "$(awk -v u="$user" -v s="$sys" 'BEGIN { print u + s }')" "$(awk -v r="$rss" 'BEGIN { print r / 1024 }')" \
-    "$sampler" "$per" "$growth" "$bpc"
+    "$sampler" "$per" "$growth" "$bpc" "$net"
   prev=$per
 done
