@@ -129,9 +129,14 @@ class SatState {
     for (std::size_t k = 0; k < occ_.size(); ++k) out[k] = per_clause[occ_[k].clause];
     return out;
   }
-  /// Asks the cache for the occurrence list of `atom` (a hint; changes nothing).
+  /// Asks the cache for the occurrence list of `atom`, every cache line of it (a hint; changes
+  /// nothing).
   void prefetch_occurrences(std::uint32_t atom) const {
-    __builtin_prefetch(occ_.data() + occ_begin_[atom]);
+    const auto begin = reinterpret_cast<std::uintptr_t>(occ_.data() + occ_begin_[atom]);
+    const auto end = reinterpret_cast<std::uintptr_t>(occ_.data() + occ_begin_[atom + 1]);
+    for (std::uintptr_t line = begin & ~std::uintptr_t{63}; line < end; line += 64) {
+      __builtin_prefetch(reinterpret_cast<const void*>(line));
+    }
   }
   /// Asks the cache for the states of `atom`'s clauses (a hint; changes nothing). Reads the
   /// occurrence list, so best some steps after prefetch_occurrences.
