@@ -91,6 +91,8 @@ class GroundNetwork {
   [[nodiscard]] std::span<const Literal> clause(std::size_t c) const {
     return {literals_.data() + clause_begin_[c], literals_.data() + clause_begin_[c + 1]};
   }
+  /// Asks the cache for where clause c's literals are (a hint for samplers; changes nothing).
+  void prefetch_clause(std::size_t c) const { __builtin_prefetch(clause_begin_.data() + c); }
   /// Feature that owns clause c.
   [[nodiscard]] std::uint32_t clause_feature(std::size_t c) const { return clause_feature_[c]; }
 
@@ -102,6 +104,8 @@ class GroundNetwork {
   }
   /// Block of an atom, or kNoBlock.
   [[nodiscard]] std::uint32_t atom_block(AtomId a) const { return atom_block_[index(a)]; }
+  /// Asks the cache for atom a's block entry (a hint for samplers; changes nothing).
+  void prefetch_atom_block(AtomId a) const { __builtin_prefetch(atom_block_.data() + index(a)); }
   static constexpr std::uint32_t kNoBlock = 0xFFFFFFFFu;
 
   // --- occurrence lists (built by finalize()) ---

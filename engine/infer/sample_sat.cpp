@@ -246,11 +246,11 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
   const auto n = static_cast<std::uint32_t>(movable.size());
   // The annealing moves are drawn from a stream of their own, kAhead moves before they are
   // made, from the static structure only (the atom, and for a pair move the clause and the
-  // partner): their memory is asked for in stages as the move comes closer (the atom's
-  // occurrences when drawn, then its clause states and the pair's clause, then the partner's
-  // occurrences, then its clause states), so that the reads of a move overlap those of the next
-  // ones instead of each waiting on memory (issue 18: on large networks a move's cost grew with
-  // the network as the clause states left the caches). The proposal: a uniform atom, and with
+  // partner): their memory is asked for in stages as the move comes closer (where the atom is in
+  // the tables, its occurrences, its clause states and the pair's clause, the clause's literals,
+  // the partner, its occurrences, its clause states), so that the reads of a move overlap those of
+  // the next ones instead of each waiting on memory (issue 18: on large networks a move's cost grew
+  // with the network as the clause states left the caches). The proposal: a uniform atom, and with
   // probability pair_probability, when the atom is pairable, the pair of it and a uniform literal
   // of a uniform clause of it (no move when that literal's atom is itself or not pairable).
   // Pairs are drawn from the static clause structure only, so proposing {x, y} from a state and
@@ -259,44 +259,73 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
   // are expensive and the barriers pair moves cross are between atoms of small clauses; also a
   // property of the static structure (pairable_: one byte an atom).
   struct Planned {
-    std::uint32_t x = kNone, c = kNone, y = kNone;
+    std::uint32_t r = 0, x = kNone, c = kNone, y = kNone;
     bool pair = false;
     std::uint64_t bits = 0;
   };
-  constexpr std::uint32_t kAhead = 32, kMask = kAhead - 1;
+  constexpr std::uint32_t kAhead = 64, kMask = kAhead - 1;
   Rng pick(rng.next());
   std::array<Planned, kAhead> ahead{};
   std::uint32_t head = 0;  // the next move's entry
   const auto draw = [&](Planned& m) {
-    m.x = movable[pick.below(n)];
-    m.pair = pick.chance(p.pair_probability) && pairable_[m.x] != 0;
+    m.r = pick.below(n);
+    m.pair = pick.chance(p.pair_probability);
     m.bits = pick.next();
-    m.c = m.y = kNone;
-    prefetch_occurrences(m.x);
+    m.x = m.c = m.y = kNone;
+    __builtin_prefetch(movable.data() + m.r);
   };
   const auto scaled = [](std::uint32_t bits, std::size_t size) {
     return static_cast<std::uint32_t>((static_cast<std::uint64_t>(bits) * size) >> 32);
   };
-  // The stages of a planned move, at kStage[k] annealing moves before it is made.
-  constexpr std::array<std::uint32_t, 3> kStage = {24, 12, 4};
+  const auto prefetch_index = [&](std::uint32_t atom) {
+    __builtin_prefetch(occ_begin_.data() + atom);
+    __builtin_prefetch(pairable_.data() + atom);
+    __builtin_prefetch(values_.data() + atom);
+    net_->prefetch_atom_block(make_id<AtomId>(atom));
+  };
+  // The stages of a planned move, kStage[k] annealing moves before it is made: each reads what
+  // an earlier stage asked for and asks for what the next one reads.
+  constexpr std::array<std::uint32_t, 7> kStage = {56, 48, 40, 32, 24, 16, 8};
   const auto prepare = [&](Planned& m, std::size_t stage) {
-    if (stage == 0) {
-      prefetch_clauses(m.x);
-      if (m.pair) {
-        auto oc = occ(m.x);
-        m.c = oc[scaled(static_cast<std::uint32_t>(m.bits >> 32), oc.size())].clause;
-        __builtin_prefetch(net_->clause(m.c).data());
-      }
-    } else if (stage == 1 && m.c != kNone) {
-      auto lits = net_->clause(m.c);
-      m.y = index(lits[scaled(static_cast<std::uint32_t>(m.bits), lits.size())].atom());
-      if (m.y == m.x || pairable_[m.y] == 0) {
-        m.y = kNone;  // no move, as a pair move without a partner always was
-      } else {
-        prefetch_occurrences(m.y);
-      }
-    } else if (stage == 2 && m.y != kNone) {
-      prefetch_clauses(m.y);
+    switch (stage) {
+      case 0:  // the atom; where its occurrences are
+        m.x = movable[m.r];
+        prefetch_index(m.x);
+        break;
+      case 1:  // its occurrences; whether it pairs
+        prefetch_occurrences(m.x);
+        m.pair = m.pair && pairable_[m.x] != 0;
+        break;
+      case 2:  // its clause states; the pair's clause
+        prefetch_clauses(m.x);
+        if (m.pair) {
+          auto oc = occ(m.x);
+          m.c = oc[scaled(static_cast<std::uint32_t>(m.bits >> 32), oc.size())].clause;
+          net_->prefetch_clause(m.c);
+        }
+        break;
+      case 3:  // the pair clause's literals
+        if (m.c != kNone) __builtin_prefetch(net_->clause(m.c).data());
+        break;
+      case 4:  // the partner; where its occurrences are
+        if (m.c != kNone) {
+          auto lits = net_->clause(m.c);
+          m.y = index(lits[scaled(static_cast<std::uint32_t>(m.bits), lits.size())].atom());
+          prefetch_index(m.y);
+        }
+        break;
+      case 5:  // its occurrences, when it pairs (no move otherwise, as always)
+        if (m.y != kNone) {
+          if (m.y == m.x || pairable_[m.y] == 0) {
+            m.y = kNone;
+          } else {
+            prefetch_occurrences(m.y);
+          }
+        }
+        break;
+      default:  // its clause states
+        if (m.y != kNone) prefetch_clauses(m.y);
+        break;
     }
   };
   for (std::uint32_t j = 0; j < kAhead; ++j) {
