@@ -328,7 +328,9 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
         break;
     }
   };
-  for (std::uint32_t j = 0; j < kAhead; ++j) {
+  const bool staged =
+      occ_.size() * sizeof(Occ) + cs_.size() * sizeof(cs_[0]) > p.plan_ahead_above_bytes;
+  for (std::uint32_t j = 0; staged && j < kAhead; ++j) {
     draw(ahead[j]);
     for (std::size_t s = 0; s < kStage.size(); ++s) {
       if (j <= kStage[s]) prepare(ahead[j], s);
@@ -338,7 +340,18 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
     if (!unsat_.empty() && rng.chance(p.walksat_probability)) {
       walksat_move(rng, p.noise);
     } else {
-      Planned& planned = ahead[head];
+      Planned planned;
+      if (staged) {
+        planned = ahead[head];
+        draw(ahead[head]);
+        head = (head + 1) & kMask;
+        for (std::size_t s = 0; s < kStage.size(); ++s) {
+          prepare(ahead[(head + kStage[s]) & kMask], s);
+        }
+      } else {
+        draw(planned);
+        for (std::size_t s = 0; s < kStage.size(); ++s) prepare(planned, s);
+      }
       const std::uint32_t x = planned.x;
       Move m;
       if (planned.pair) {
@@ -346,9 +359,6 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
       } else {
         m = random_move(x, rng);
       }
-      draw(planned);
-      head = (head + 1) & kMask;
-      for (std::size_t s = 0; s < kStage.size(); ++s) prepare(ahead[(head + kStage[s]) & kMask], s);
       const auto group =
           ties_ != nullptr ? ties_->group_of_atom(x) : std::span<const std::uint32_t>{};
       if (!group.empty()) {

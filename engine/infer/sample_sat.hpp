@@ -36,6 +36,11 @@ struct SampleSatParams {
   /// stationary law is constant on the satisfying set, so the uniform distribution on that set is
   /// exactly invariant and MC-SAT is an exact MCMC method.
   std::uint32_t segment = 0;
+  /// The annealing moves are planned some moves ahead, their memory prefetched in stages, when
+  /// the occurrence lists and clause states take more bytes than this (about the second-level
+  /// cache); below, each move is planned just before it is made. The moves are the same either
+  /// way: only the memory traffic differs.
+  std::size_t plan_ahead_above_bytes = std::size_t{1} << 20;
 };
 
 class SatState {
