@@ -46,6 +46,19 @@ void add_evidence_flags(CLI::App& cmd, scene::EvidenceOptions& options) {
                  "higher(a,b) also needs the boxes' footprints on the table to overlap by more "
                  "than this (metres); negative: off (the paper's higher)")
       ->default_val(options.higher_overlap_m);  // scene analyze/eval set theirs before
+  cmd.add_option_function<std::string>(
+         "--rest-heights", [&options](const std::string& v) { options.rest_heights = v == "on"; },
+         "on: a stable object rests on the highest of its supports; another support whose top "
+         "lies more than the contact distance lower (heights along the support tree from the "
+         "table) is not in contact with it (docs/scene-analysis.md); off: the measured gap")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->default_str(options.rest_heights ? "on" : "off");  // scene analyze/eval set theirs before
+  cmd.add_option("--tilt-dof", options.tilt_dof,
+                 "Tilt test of stable under --evidence-uncertainty K: 1 (up to K tilt sigmas) or "
+                 "2 (the tilt as a 2-D quantity, tested at the coverage of a K sigma interval: "
+                 "sqrt(-2 ln erfc(K/sqrt 2)) sigmas)")
+      ->check(CLI::IsMember({1, 2}))
+      ->default_val(options.tilt_dof);  // scene analyze/eval set theirs before
 }
 
 std::string describe_evidence_options(const scene::EvidenceOptions& o) {
@@ -156,6 +169,9 @@ void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
   // The command line's default is measured (docs/scene-eval.md, "Footprints and soft
   // evidence"); `scene evidence` and the library keep the paper's higher (-1, off).
   o.prior.evidence.higher_overlap_m = 0.01;
+  // The same for the rest heights (docs/scene-eval.md, "Rest heights"); `scene evidence` and the
+  // library keep the measured gaps (off).
+  o.prior.evidence.rest_heights = true;
   // The command line's default is measured (docs/scene-eval.md, "Evidence under pose
   // uncertainty"); the library's EvidenceOptions default stays the paper's fixed tolerances.
   o.prior.evidence.uncertainty_k = 2.5;

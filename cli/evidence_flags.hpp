@@ -15,9 +15,10 @@ class App;
 namespace ksmc::cli {
 
 /// Adds --contact-distance, --intersect-depth (metres), --vertical-angle (degrees),
-/// --higher-margin (metres), --higher (centre-above-top | centre) and --higher-overlap (metres),
-/// writing into `options` (which must outlive parsing). Defaults are those of EvidenceOptions,
-/// but --higher-overlap's is the value `options` holds (add_analysis_flags sets 0.01 first).
+/// --higher-margin (metres), --higher (centre-above-top | centre), --higher-overlap (metres),
+/// --rest-heights (on | off) and --tilt-dof (1 | 2), writing into `options` (which must outlive
+/// parsing). Defaults are those of EvidenceOptions, but --higher-overlap's, --rest-heights' and
+/// --tilt-dof's are the values `options` holds (add_analysis_flags sets them first).
 void add_evidence_flags(CLI::App& cmd, scene::EvidenceOptions& options);
 
 /// The numeric analysis options shared by `scene analyze` and `scene eval`: --noise-scale,
@@ -26,7 +27,8 @@ void add_evidence_flags(CLI::App& cmd, scene::EvidenceOptions& options);
 /// --evidence-uncertainty, --intersect-uncertainty, --candidate-weights,
 /// --pose-prior-broad[-scale],
 /// --soft-evidence, --soft-weights, --soft-tolerances, --soft-scale (other defaults those of
-/// AnalyzeOptions); sets the evidence's higher_overlap_m to 0.01 (call before add_evidence_flags).
+/// AnalyzeOptions); sets the evidence's higher_overlap_m to 0.01 and rest_heights on (call before
+/// add_evidence_flags).
 void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& options);
 
 /// The analysis choices `scene analyze` and `scene eval` take as text (checked by

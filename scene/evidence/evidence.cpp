@@ -36,6 +36,62 @@ ContactKind contact_kind(const Box& a, const Box& b, double gap) {
   return ContactKind::Edge;  // two vertices on one edge, or two edges crossing
 }
 
+// EvidenceOptions::rest_heights: drops the contacts of stable objects with supports whose rest
+// top lies more than the contact distance below that of their highest support (see the header).
+// Needs ev.stable, ev.contact and ev.higher; updates ev.contact and the pairs' entries.
+void drop_overhang_contacts(const Scene& scene, const std::vector<Box>& bodies,
+                            const EvidenceOptions& options, bool explain, SceneEvidence& ev) {
+  const std::size_t n = bodies.size();
+  // Objects bottom-up: a support is higher-than-related, so its centre is lower.
+  std::vector<std::size_t> order;
+  for (std::size_t a = 1; a < n; ++a) order.push_back(a);
+  std::sort(order.begin(), order.end(), [&bodies](std::size_t x, std::size_t y) {
+    return bodies[x].centre.z() < bodies[y].centre.z();
+  });
+  const double unknown = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> rest_top(n, unknown);
+  rest_top[0] = bodies[0].max_z();
+  auto pair_index = [n](std::size_t a, std::size_t b) {  // index of the pair in ev.pairs
+    if (a > b) std::swap(a, b);
+    return a * n - a * (a + 1) / 2 + (b - a - 1);
+  };
+  auto name = [&scene](std::size_t body) {
+    return body == 0 ? scene.table.id : scene.objects[body - 1].id;
+  };
+  std::vector<std::size_t> supports;
+  for (const std::size_t a : order) {
+    if (!ev.stable[a]) continue;
+    supports.clear();
+    double highest = -std::numeric_limits<double>::infinity();
+    std::size_t top_support = n;
+    for (std::size_t b = 0; b < n; ++b) {
+      if (b == a || !ev.stable[b] || !ev.at(ev.contact, a, b) || !ev.at(ev.higher, a, b)) continue;
+      supports.push_back(b);
+      if (!std::isnan(rest_top[b]) && rest_top[b] > highest) {
+        highest = rest_top[b];
+        top_support = b;
+      }
+    }
+    if (top_support == n) continue;  // rests on nothing stable of known height
+    rest_top[a] = highest + rest_extent(bodies[a]);
+    for (const std::size_t b : supports) {
+      if (std::isnan(rest_top[b])) continue;
+      const double drop = highest - rest_top[b];
+      if (!(drop > options.contact_distance_m)) continue;
+      ev.contact[a * n + b] = ev.contact[b * n + a] = 0;
+      PairEvidence& pe = ev.pairs[pair_index(a, b)];
+      pe.contact = false;
+      pe.kind = ContactKind::None;
+      if (explain)
+        pe.reason = fmt::format(
+            "apart (rest heights): {} rests on {}, whose top is {} above the top of {}, more "
+            "than the contact distance {} (measured: {})",
+            name(a), name(top_support), mm(drop), name(b), mm(options.contact_distance_m),
+            pe.reason);
+    }
+  }
+}
+
 }  // namespace
 
 std::string EvidenceOptions::validate() const {
@@ -57,7 +113,16 @@ std::string EvidenceOptions::validate() const {
   if (!std::isfinite(intersect_uncertainty_k))
     return fmt::format("intersect_uncertainty_k: must be a finite number, got {}",
                        intersect_uncertainty_k);
+  if (tilt_dof != 1 && tilt_dof != 2)
+    return fmt::format("tilt_dof: must be 1 or 2, got {}", tilt_dof);
   return {};
+}
+
+double tilt_test_k(double k, int dof) {
+  if (dof != 2 || !(k > 0)) return k;
+  // The 2-D Gaussian's magnitude (Rayleigh) exceeds r sigmas with probability exp(-r^2 / 2);
+  // set that to the 1-D two-sided tail erfc(k / sqrt 2).
+  return std::sqrt(-2.0 * std::log(std::erfc(k / std::numbers::sqrt2)));
 }
 
 const char* contact_kind_name(ContactKind k) {
@@ -155,6 +220,12 @@ PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& op
   return pe;
 }
 
+double rest_extent(const Box& box) {
+  int k = 0;
+  box.axes.row(2).cwiseAbs().maxCoeff(&k);
+  return 2 * box.half_extents(k);
+}
+
 bool is_stable(const Box& box, const EvidenceOptions& options) {
   // Paper: "any edge of an object OBB is parallel to the vertical axis of the table". The edges
   // are the box axes; |axis . z| = cos(angle to z).
@@ -223,13 +294,13 @@ SceneEvidence compute_evidence(const Scene& scene, std::span<const Pose> object_
     return body == 0 ? Eigen::Matrix3d::Zero() : options.position_covariance[body - 1];
   };
   EvidenceOptions stable_options;  // is_stable reads only the vertical angle
+  const double tilt_k = tilt_test_k(options.uncertainty_k, options.tilt_dof);
   for (std::size_t a = 0; a < n; ++a) {
     // The table is stable by definition (rule r9 requires it) and does not hover.
     stable_options.vertical_angle_rad = options.vertical_angle_rad;
     if (a > 0 && options.uncertainty_k > 0 && a - 1 < options.tilt_sigma_rad.size())
-      stable_options.vertical_angle_rad =
-          std::clamp(options.uncertainty_k * options.tilt_sigma_rad[a - 1],
-                     options.vertical_angle_rad, std::numbers::pi / 4);
+      stable_options.vertical_angle_rad = std::clamp(
+          tilt_k * options.tilt_sigma_rad[a - 1], options.vertical_angle_rad, std::numbers::pi / 4);
     ev.stable[a] = a == 0 || is_stable(bodies[a], stable_options) ? 1 : 0;
     for (std::size_t b = a + 1; b < n; ++b) {
       Eigen::Matrix3d cov_sum;
@@ -240,15 +311,16 @@ SceneEvidence compute_evidence(const Scene& scene, std::span<const Pose> object_
       pe.b = static_cast<std::uint32_t>(b);
       if (pe.contact) ev.contact[a * n + b] = ev.contact[b * n + a] = 1;
       if (pe.intersect) ev.intersect[a * n + b] = ev.intersect[b * n + a] = 1;
-      if (pe.contact || pe.intersect) touched[a] = touched[b] = 1;
       ev.pairs.push_back(std::move(pe));
     }
   }
-  for (std::size_t a = 0; a < n; ++a) {
-    ev.hover[a] = a != 0 && !touched[a] ? 1 : 0;
+  for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b)
       if (a != b && is_higher(bodies[a], bodies[b], options)) ev.higher[a * n + b] = 1;
-  }
+  if (options.rest_heights) drop_overhang_contacts(scene, bodies, options, explain, ev);
+  for (const PairEvidence& pe : ev.pairs)
+    if (pe.contact || pe.intersect) touched[pe.a] = touched[pe.b] = 1;
+  for (std::size_t a = 1; a < n; ++a) ev.hover[a] = touched[a] ? 0 : 1;
   return ev;
 }
 

@@ -50,6 +50,23 @@ struct EvidenceOptions {
   /// A smaller one keeps the penetrations of false estimates (1-2.5 cm) visible while contact
   /// and stable follow the wider tolerance.
   double intersect_uncertainty_k = -1;
+  /// Support from rest heights (issue #14; off by default: the paper's evidence). A stable object
+  /// rests on the highest of its supports (the stable bodies below it, in contact, that it is
+  /// higher than), so its bottom is at that support's top, and a support's top is at the top of
+  /// what it rests on plus its own height (the size of its box along its axis nearest the
+  /// vertical; the table's top for the table). These rest heights follow the support tree from
+  /// the table and carry no pose noise. When on, a second support b of a whose rest top lies more
+  /// than contact_distance_m below the rest top of a's highest support is not in contact with a:
+  /// a reaches over b without touching it (the measured poses, each a few mm off, cannot tell a
+  /// 6-12 mm overhang from a touch within the K sigma tolerance; the rest heights can).
+  /// Supports whose own rest height is unknown (they rest on nothing stable) are kept.
+  bool rest_heights = false;
+  /// Degrees of freedom of the tilt test of stable(o) under uncertainty (1 or 2). 1 (default):
+  /// the tilt magnitude up to K tilt sigmas, as a 1-D gap. 2: the tilt is a 2-D quantity (the
+  /// rotation about the two horizontal axes) and its magnitude is tested at the same coverage as
+  /// the K sigma interval of a gap: up to sqrt(-2 ln erfc(K / sqrt 2)) sigmas (2.96 for K = 2.5),
+  /// the radius of the 2-D Gaussian's region holding the 1-D interval's probability.
+  int tilt_dof = 1;
   /// Per object: covariance of its position (table frame, m^2). Empty: no uncertainty.
   std::vector<Eigen::Matrix3d> position_covariance;
   /// Per object: standard deviation of its tilt (rotation about a horizontal axis), radians.
@@ -84,6 +101,10 @@ struct PairEvidence {
 PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& options,
                            bool explain = true, const Eigen::Matrix3d* covariance_sum = nullptr);
 
+/// The K of a tilt test with `dof` degrees of freedom at the coverage of a 1-D K sigma interval
+/// (EvidenceOptions::tilt_dof): k for dof 1, sqrt(-2 ln erfc(k / sqrt 2)) for dof 2.
+[[nodiscard]] double tilt_test_k(double k, int dof);
+
 /// stable(o): some box axis within vertical_angle_rad of the table's z axis.
 bool is_stable(const Box& box, const EvidenceOptions& options);
 /// How far the footprints of a and b on the table plane (z = 0) overlap: the smallest overlap of
@@ -93,6 +114,10 @@ bool is_stable(const Box& box, const EvidenceOptions& options);
 [[nodiscard]] double footprint_overlap(const Box& a, const Box& b);
 /// higher(a, b) by options.higher_rule and options.higher_margin_m (and higher_overlap_m).
 bool is_higher(const Box& a, const Box& b, const EvidenceOptions& options);
+
+/// The height of a stable box's rest extent: the full size of the box along its axis nearest the
+/// table's z (what it adds to a stack when it stands upright).
+[[nodiscard]] double rest_extent(const Box& box);
 
 /// The bodies as boxes in the table frame: 0 = the table, i + 1 = object i with `object_poses[i]`.
 std::vector<Box> scene_bodies(const Scene& scene, std::span<const Pose> object_poses);

@@ -91,6 +91,21 @@ const char* edge_kind(SceneGraphEdge::Kind k) {
   return "?";
 }
 
+// The evidence options of an analysis (the tolerances its scene graphs were computed with).
+json evidence_options_json(const EvidenceOptions& e) {
+  return {{"contact_distance_m", e.contact_distance_m},
+          {"intersect_depth_m", e.intersect_depth_m},
+          {"vertical_angle_rad", e.vertical_angle_rad},
+          {"higher", e.higher_rule == HigherRule::Centre ? "centre" : "centre-above-top"},
+          {"higher_margin_m", e.higher_margin_m},
+          {"higher_overlap_m", e.higher_overlap_m},
+          {"uncertainty_k", e.uncertainty_k},
+          {"intersect_uncertainty_k",
+           e.intersect_uncertainty_k < 0 ? e.uncertainty_k : e.intersect_uncertainty_k},
+          {"tilt_dof", e.tilt_dof},
+          {"rest_heights", e.rest_heights}};
+}
+
 }  // namespace
 
 std::string evidence_json(const Scene& scene, const SceneEvidence& evidence) {
@@ -145,7 +160,27 @@ std::string analysis_report_json(const Scene& scene, const SceneAnalysis& a,
         {"prior", prior_mode_name(options.prior.mode)},
         {"pose_prior_rot_rad", options.likelihood.pose_prior_rot_rad},
         {"pose_prior_trans_m", options.likelihood.pose_prior_trans_m},
-        {"pose_prior_scope", pose_prior_scope_name(options.likelihood.pose_prior_scope)}}},
+        {"pose_prior_scope", pose_prior_scope_name(options.likelihood.pose_prior_scope)},
+        {"pose_prior_depth_m", options.likelihood.pose_prior_depth_m},
+        {"pose_prior_depth_dof", options.likelihood.pose_prior_depth_dof},
+        {"pose_prior_broad", options.likelihood.pose_prior_broad_fraction},
+        {"pose_prior_broad_scale", options.likelihood.pose_prior_broad_scale},
+        {"likelihood", likelihood_model_name(options.likelihood.model)},
+        {"outlier_fraction", options.likelihood.outlier_fraction},
+        {"min_sweeps", d.min_sweeps},
+        {"stall_sweeps", d.stall_sweeps},
+        {"snap_rate", d.snap_rate},
+        {"snap_sigma_m", d.snap_sigma_m},
+        {"snap_weight", d.snap_weight},
+        {"candidate_weights", d.posterior_weights ? "posterior" : "likelihood"},
+        {"prior_exact_atoms", options.prior.exact.max_component_atoms},
+        {"prior_elimination_entries", options.prior.max_elimination_entries},
+        {"evidence", evidence_options_json(options.prior.evidence)},
+        {"soft_evidence",
+         {{"samples", options.soft.samples},
+          {"weights", soft_weights_name(options.soft.weights)},
+          {"tolerances", options.soft.scaled_tolerances ? "scaled" : "fixed"},
+          {"scale", options.soft.scale}}}}},
       {"before", state_json(scene, c.initial)},
       {"after", state_json(scene, c.best)},
       {"last", state_json(scene, c.last)},

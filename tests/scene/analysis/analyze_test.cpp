@@ -148,8 +148,25 @@ TEST(Analyze, ReportJson) {
   AnalyzeOptions o;
   o.ddmcmc.iterations = 12;
   o.ddmcmc.min_sweeps = 0;  // exactly 12 iterations
+  // Options without an effect on this chain (no snap moves, fixed tolerances), to see them echoed.
+  o.ddmcmc.snap_sigma_m = 0.002;
+  o.prior.evidence.tilt_dof = 2;
+  o.likelihood.pose_prior_depth_dof = 3;
   const SceneAnalysis a = analyze_scene(f.scene, f.model, o);
   const auto j = nlohmann::json::parse(analysis_report_json(f.scene, a, o, "rules.mln"));
+  const auto& opt = j["options"];
+  EXPECT_EQ(opt["snap_rate"], 0.0);
+  EXPECT_EQ(opt["snap_sigma_m"], 0.002);
+  EXPECT_EQ(opt["pose_prior_depth_dof"], 3.0);
+  EXPECT_EQ(opt["pose_prior_depth_m"], 0.0);
+  EXPECT_EQ(opt["min_sweeps"], 0);
+  EXPECT_EQ(opt["likelihood"], "gaussian");
+  EXPECT_EQ(opt["candidate_weights"], "likelihood");
+  EXPECT_EQ(opt["evidence"]["tilt_dof"], 2);
+  EXPECT_EQ(opt["evidence"]["rest_heights"], false);
+  EXPECT_EQ(opt["evidence"]["uncertainty_k"], 0.0);
+  EXPECT_EQ(opt["evidence"]["higher_overlap_m"], -1.0);
+  EXPECT_EQ(opt["soft_evidence"]["samples"], 0);
   EXPECT_EQ(j["format"], "ksmc-scene-analysis");
   EXPECT_EQ(j["iterations"].size(), 12u);
   EXPECT_EQ(j["planned_iterations"], 12);

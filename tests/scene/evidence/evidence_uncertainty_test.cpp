@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <numbers>
 
 #include "scene/evidence/evidence.hpp"
@@ -95,10 +96,33 @@ TEST(EvidenceUncertainty, TiltWithinKSigmaIsStable) {
   EXPECT_FALSE(compute_evidence(one_box(0.0, 7 * kDegree), EvidenceOptions{}).stable[1]);
 }
 
+TEST(EvidenceUncertainty, TheTiltTestWithTwoDegreesOfFreedom) {
+  // The K of a 2-D magnitude at the 1-D interval's coverage: exp(-r^2/2) = erfc(K/sqrt 2).
+  EXPECT_DOUBLE_EQ(tilt_test_k(2.5, 1), 2.5);
+  EXPECT_NEAR(tilt_test_k(2.5, 2), 2.9626, 1e-4);
+  EXPECT_NEAR(tilt_test_k(1.0, 2), std::sqrt(-2 * std::log(0.317310507862914)), 1e-12);
+  EXPECT_DOUBLE_EQ(tilt_test_k(0.0, 2), 0.0);
+  // sigma_tilt = 2 deg, K = 2.5: a 5.5 deg tilt is past 5 deg (dof 1), within 5.93 deg (dof 2: 2.96
+  // sigmas).
+  EvidenceOptions o = with_sigma_z(0.001, 2.5);
+  o.tilt_sigma_rad = {2 * kDegree};
+  EXPECT_FALSE(compute_evidence(one_box(0.0, 5.5 * kDegree), o).stable[1]);
+  o.tilt_dof = 2;
+  EXPECT_TRUE(compute_evidence(one_box(0.0, 5.5 * kDegree), o).stable[1]);
+  EXPECT_FALSE(compute_evidence(one_box(0.0, 6.1 * kDegree), o).stable[1]);
+  // Without uncertainty the paper's 5 deg, whatever the dof.
+  EvidenceOptions fixed;
+  fixed.tilt_dof = 2;
+  EXPECT_FALSE(compute_evidence(one_box(0.0, 5.5 * kDegree), fixed).stable[1]);
+}
+
 TEST(EvidenceUncertainty, ValidateNamesTheField) {
   EvidenceOptions o;
   o.uncertainty_k = -1;
   EXPECT_NE(o.validate().find("uncertainty_k"), std::string::npos);
+  EvidenceOptions d;
+  d.tilt_dof = 3;
+  EXPECT_NE(d.validate().find("tilt_dof"), std::string::npos);
 }
 
 }  // namespace
