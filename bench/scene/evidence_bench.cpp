@@ -112,6 +112,60 @@ void BM_Prior30(benchmark::State& state) {
 }
 BENCHMARK(BM_Prior30)->Unit(benchmark::kMillisecond);
 
+// The command line's evidence (issue #14, session 8): K = 2.5 / 2.5, footprints for higher
+// (1 cm), rest heights; the same monocular-like covariances.
+EvidenceOptions command_line_evidence(const Scene& s) {
+  EvidenceOptions options;
+  options.uncertainty_k = 2.5;
+  options.intersect_uncertainty_k = 2.5;
+  options.higher_overlap_m = 0.01;
+  options.rest_heights = true;
+  const Eigen::Vector3d los = Eigen::Vector3d(0, std::cos(0.7), -std::sin(0.7)).normalized();
+  const Eigen::Matrix3d cov = 0.016 * 0.016 * los * los.transpose() +
+                              0.003 * 0.003 * (Eigen::Matrix3d::Identity() - los * los.transpose());
+  options.position_covariance.assign(s.objects.size(), cov);
+  options.tilt_sigma_rad.assign(s.objects.size(), 0.03);
+  return options;
+}
+
+void BM_ComputeEvidence30CommandLine(benchmark::State& state) {
+  const Scene s = thirty_object_scene();
+  const EvidenceOptions options = command_line_evidence(s);
+  std::size_t contacts = 0;
+  for (auto _ : state) {
+    SceneEvidence ev = compute_evidence(s, options);
+    contacts = std::count(ev.contact.begin(), ev.contact.end(), std::uint8_t{1});
+    benchmark::DoNotOptimize(ev);
+  }
+  state.counters["contact_atoms"] = static_cast<double>(contacts);
+}
+BENCHMARK(BM_ComputeEvidence30CommandLine)->Unit(benchmark::kMicrosecond);
+
+// BM_Prior30 with the command line's evidence and rules/tabletop_extended.mln.
+void BM_Prior30CommandLine(benchmark::State& state) {
+  const Scene s = thirty_object_scene();
+  grammar::SourceManager sources;
+  grammar::Diagnostics diags;
+  auto sm = load_scene_rules(std::string(KSMC_SOURCE_DIR) + "/rules/tabletop_extended.mln", s,
+                             sources, diags);
+  if (!sm) {
+    state.SkipWithError("rules/tabletop_extended.mln did not load");
+    return;
+  }
+  MlnPriorOptions prior_options;
+  prior_options.evidence = command_line_evidence(s);
+  std::vector<Pose> poses;
+  for (const auto& o : s.objects) poses.push_back(o.pose_table);
+  double log_prior = 0;
+  for (auto _ : state) {
+    MlnScenePrior prior(s, *sm, prior_options);
+    log_prior = prior.evaluate(poses).log_prior;
+    benchmark::DoNotOptimize(log_prior);
+  }
+  state.counters["log_prior"] = log_prior;
+}
+BENCHMARK(BM_Prior30CommandLine)->Unit(benchmark::kMillisecond);
+
 void BM_ComputeEvidence30Explain(benchmark::State& state) {
   const Scene s = thirty_object_scene();
   for (auto _ : state) benchmark::DoNotOptimize(compute_evidence(s, {}, true));
