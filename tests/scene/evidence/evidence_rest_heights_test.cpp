@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "scene/evidence/evidence.hpp"
 
