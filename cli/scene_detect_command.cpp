@@ -121,14 +121,15 @@ int run_detect(DetectArgs& a) {
     }
     if (auto bad = write_file_atomically(a.output, scene::scene_to_json(out)); !bad.empty())
       return error(bad);
-    std::size_t alternatives = 0;
+    std::size_t alternatives = 0, ratio_matches = 0;
+    for (const auto& c : det.correspondences) ratio_matches += c.guided ? 0 : 1;
     for (const auto& o : det.objects) alternatives += o.hypotheses.size() - 1;
     std::cout << fmt::format(
         "detected {} object(s) ({} other hypotheses) from {} keypoints, {} stereo matches, {} "
         "database matches; table from {} of {} points; wrote {}\n",
         det.objects.size(), alternatives, det.keypoints[0].size() + det.keypoints[1].size(),
-        det.stereo_matches.size(), det.correspondences.size(),
-        a.table_from_calib ? 0 : det.table_inliers, det.table_points, a.output);
+        det.stereo_matches.size(), ratio_matches, a.table_from_calib ? 0 : det.table_inliers,
+        det.table_points, a.output);
   } catch (const scene::ImagingError& e) {
     return error(e.what());
   }
@@ -165,6 +166,20 @@ void add_scene_detect_command(CLI::App& scene_app, Runner& run) {
   cmd->add_option("--iterations", o.iterations, "Triples drawn per database object")
       ->capture_default_str();
   cmd->add_option("--min-inliers", o.min_inliers, "Inliers a pose hypothesis needs")
+      ->capture_default_str();
+  cmd->add_option("--sift-contrast", o.sift_contrast,
+                  "SIFT's contrast threshold in the images (lower: more keypoints)")
+      ->capture_default_str();
+  cmd->add_option("--min-score", o.min_score,
+                  "Score (fraction of the box's 3D points that match) a detection with fewer than "
+                  "2 x min-inliers inliers needs")
+      ->capture_default_str();
+  cmd->add_option("--seed-inliers", o.seed_inliers,
+                  "Inliers a pose cluster needs to be tried by guided matching")
+      ->capture_default_str();
+  cmd->add_option("--guided-factor", o.guided_factor,
+                  "Guided matching: descriptor distance at most this times the distance to the "
+                  "nearest database descriptor")
       ->capture_default_str();
   cmd->add_option("--inlier-m", o.inlier_m, "Inlier distance of a match to a pose, metres")
       ->capture_default_str();

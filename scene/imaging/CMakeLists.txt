@@ -15,6 +15,7 @@ add_library(ksmc_scene_imaging STATIC
   render.cpp
   stereo_match.cpp
   pose_hypotheses.cpp
+  guided_match.cpp
   table_plane.cpp
   detect.cpp
   detect_scene.cpp

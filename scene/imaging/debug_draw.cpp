@@ -1,6 +1,7 @@
 // `scene detect --debug DIR`: the pictures of the paper's pose-estimation figure.
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "scene/imaging/detect.hpp"
@@ -96,6 +97,20 @@ std::vector<std::pair<std::string, std::vector<unsigned char>>> debug_pictures(
                   0.6, kGreen, 2, cv::LINE_AA);
   }
   out.emplace_back("hypotheses.png", encode_colour_png(hyp));
+  // The database matches (ratio test, then guided) as data, for looking into what was missed.
+  nlohmann::json matches = nlohmann::json::array();
+  for (const Correspondence& c : det.correspondences) {
+    const DbObject& o = db.objects[static_cast<std::size_t>(c.db_object)];
+    const Eigen::Vector3d m = o.point(c.db_point);
+    const cv::Point2f l = det.keypoints[0][static_cast<std::size_t>(c.left)].pt;
+    matches.push_back({{"db_object", o.name},
+                       {"model", {m.x(), m.y(), m.z()}},
+                       {"sensor", {c.sensor.x(), c.sensor.y(), c.sensor.z()}},
+                       {"left_px", {l.x, l.y}},
+                       {"guided", c.guided}});
+  }
+  const std::string text = nlohmann::json({{"matches", matches}}).dump(1);
+  out.emplace_back("matches.json", std::vector<unsigned char>(text.begin(), text.end()));
   return out;
 }
 

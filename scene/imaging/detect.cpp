@@ -19,11 +19,12 @@ struct Features {
   cv::Mat descriptors;
 };
 
-Features sift_features(const cv::Mat& bgr) {
+Features sift_features(const cv::Mat& bgr, const DetectOptions& options) {
   cv::Mat grey;
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
   Features f;
-  cv::SIFT::create()->detectAndCompute(grey, cv::noArray(), f.keypoints, f.descriptors);
+  cv::SIFT::create(0, 3, options.sift_contrast)
+      ->detectAndCompute(grey, cv::noArray(), f.keypoints, f.descriptors);
   return f;
 }
 
@@ -31,11 +32,14 @@ Features sift_features(const cv::Mat& bgr) {
 /// (-1, -1); `nearest` (when given) gets every query's nearest neighbour. The database holds each
 /// face point from several views, so the second neighbour for the ratio test is the nearest one of
 /// another object or more than 5 mm from the first.
-std::vector<std::pair<int, int>> match_database(
-    const cv::Mat& query, const ObjectDb& db, const std::vector<std::pair<int, int>>& owner,
-    cv::flann::Index& index, double ratio, std::vector<std::pair<int, int>>* nearest = nullptr) {
+std::vector<std::pair<int, int>> match_database(const cv::Mat& query, const ObjectDb& db,
+                                                const std::vector<std::pair<int, int>>& owner,
+                                                cv::flann::Index& index, double ratio,
+                                                std::vector<std::pair<int, int>>* nearest = nullptr,
+                                                std::vector<float>* nearest_sq = nullptr) {
   std::vector<std::pair<int, int>> out(static_cast<std::size_t>(query.rows), {-1, -1});
   if (nearest != nullptr) nearest->assign(out.size(), {-1, -1});
+  if (nearest_sq != nullptr) nearest_sq->assign(out.size(), 0.0F);
   if (query.empty() || owner.size() < 2) return out;
   constexpr int kNeighbours = 12;
   const int k = std::min<int>(kNeighbours, static_cast<int>(owner.size()));
@@ -44,6 +48,7 @@ std::vector<std::pair<int, int>> match_database(
   for (int i = 0; i < query.rows; ++i) {
     const auto best = owner[static_cast<std::size_t>(idx.at<int>(i, 0))];
     if (nearest != nullptr) (*nearest)[static_cast<std::size_t>(i)] = best;
+    if (nearest_sq != nullptr) (*nearest_sq)[static_cast<std::size_t>(i)] = dist.at<float>(i, 0);
     const Eigen::Vector3d p = db.objects[static_cast<std::size_t>(best.first)].point(best.second);
     float second = -1;  // squared L2, as FLANN gives it
     for (int j = 1; j < k && second < 0; ++j) {
@@ -100,6 +105,44 @@ bool inside_any(const Eigen::Vector3d& p, const std::vector<DetectedObject>& obj
   return false;
 }
 
+Pose fit_correspondences(const std::vector<int>& idx, const std::vector<Correspondence>& all,
+                         const DbObject& object) {
+  Eigen::Matrix3Xd m(3, static_cast<Eigen::Index>(idx.size()));
+  Eigen::Matrix3Xd s(3, static_cast<Eigen::Index>(idx.size()));
+  for (std::size_t i = 0; i < idx.size(); ++i) {
+    const Correspondence& c = all[static_cast<std::size_t>(idx[i])];
+    m.col(static_cast<Eigen::Index>(i)) = object.point(c.db_point);
+    s.col(static_cast<Eigen::Index>(i)) = c.sensor;
+  }
+  return rigid_fit(m, s);
+}
+
+/// Guided refinement of a pose cluster: guided matches at the pose, refit, again with a tighter
+/// tolerance. False when fewer than min_inliers remain.
+bool refine_guided(PoseCluster& pc, const DbObject& object, int db_object,
+                   const std::vector<Point3dCandidate>& candidates, const cv::Mat& left_desc,
+                   const cv::Mat& right_desc, const DetectOptions& options,
+                   std::vector<Correspondence>& all) {
+  Pose pose = pc.sensor_from_object;
+  std::vector<int> inl;
+  int surface = 0;
+  for (int round = 0; round < 3; ++round) {
+    const double tol = round == 0 ? options.inlier_m : options.inlier_m * 0.6;
+    int on = 0;
+    std::vector<int> next = guided_matches(pose, object, db_object, candidates, left_desc,
+                                           right_desc, tol, options, all, &on);
+    if (next.size() < 3) break;
+    inl = std::move(next);
+    surface = on;
+    pose = fit_correspondences(inl, all, object);
+  }
+  if (static_cast<int>(inl.size()) < options.min_inliers) return false;
+  pc.sensor_from_object = pose;
+  pc.inliers = std::move(inl);
+  pc.score = surface > 0 ? std::min(1.0, static_cast<double>(pc.inliers.size()) / surface) : 0.0;
+  return true;
+}
+
 }  // namespace
 
 std::string DetectOptions::validate() const {
@@ -109,6 +152,10 @@ std::string DetectOptions::validate() const {
   if (iterations < 1 || iterations > 100000) return "iterations: expected 1..100000";
   if (!(inlier_m > 0 && inlier_m < 1)) return "inlier_m: expected 0 < d < 1 m";
   if (min_inliers < 3) return "min_inliers: expected at least 3";
+  if (!(sift_contrast > 0 && sift_contrast < 1)) return "sift_contrast: expected 0 < c < 1";
+  if (!(min_score >= 0 && min_score <= 1)) return "min_score: expected 0..1";
+  if (seed_inliers < 3) return "seed_inliers: expected at least 3";
+  if (!(guided_factor >= 1)) return "guided_factor: expected at least 1";
   if (!(depth_scale > 0)) return "depth_scale: expected a positive number";
   if (max_hypotheses < 1) return "max_hypotheses: expected at least 1";
   return {};
@@ -165,7 +212,7 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
   };
   // Step 1: SIFT keypoints.
   std::vector<Features> f;
-  for (const auto& img : input.colour) f.push_back(sift_features(img));
+  for (const auto& img : input.colour) f.push_back(sift_features(img, options));
   for (std::size_t c = 0; c < f.size(); ++c) {
     det.keypoints[c] = f[c].keypoints;
     if (f[c].keypoints.empty())
@@ -185,6 +232,8 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
   cvflann::seed_random(static_cast<unsigned>(options.seed));
   cv::flann::Index index(all_desc, cv::flann::KDTreeIndexParams(4));
   step("database index");
+  det.object_stats.assign(db.objects.size(), {});
+  std::vector<Point3dCandidate> candidates;  // every 3D point, for guided matching
   if (input.stereo()) {
     det.stereo_matches = stereo_matches(input.rig, f[0].keypoints, f[0].descriptors, f[1].keypoints,
                                         f[1].descriptors, options);
@@ -198,14 +247,18 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
       pr.push_back(f[1].keypoints[static_cast<std::size_t>(r)].pt);
     }
     std::vector<std::pair<int, int>> nl, nr;
-    const auto ml = match_database(ql, db, owner, index, options.db_ratio, &nl);
-    const auto mr = match_database(qr, db, owner, index, options.db_ratio, &nr);
+    std::vector<float> dl, dr;
+    const auto ml = match_database(ql, db, owner, index, options.db_ratio, &nl, &dl);
+    const auto mr = match_database(qr, db, owner, index, options.db_ratio, &nr, &dr);
     const std::vector<Eigen::Vector3d> X = triangulate(input.rig, pl, pr);
     for (std::size_t k = 0; k < X.size(); ++k) {
-      if (!(X[k].z() > 0)) continue;
+      if (!(X[k].z() > 0 && X[k].z() < 10)) continue;
+      candidates.push_back({X[k], det.stereo_matches[k].first, det.stereo_matches[k].second, 0.0,
+                            std::min(dl[k], dr[k])});
       // Left and right: the same database point (nearest neighbours; one of them passes the
       // ratio test).
       const bool left_ok = ml[k].first >= 0, right_ok = mr[k].first >= 0;
+      if (left_ok) ++det.object_stats[static_cast<std::size_t>(ml[k].first)].left_matches;
       if ((left_ok || right_ok) && same_point(db, nl[k], nr[k])) {
         det.correspondences.push_back({nl[k].first, nl[k].second, X[k], det.stereo_matches[k].first,
                                        det.stereo_matches[k].second, 0.0});
@@ -213,11 +266,15 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
     }
   } else {
     const Camera& cam = input.rig.camera_at(0);
-    const auto m = match_database(f[0].descriptors, db, owner, index, options.db_ratio);
+    std::vector<float> d0;
+    const auto m =
+        match_database(f[0].descriptors, db, owner, index, options.db_ratio, nullptr, &d0);
     for (std::size_t k = 0; k < m.size(); ++k) {
-      if (m[k].first < 0) continue;
       const cv::Point2f p = f[0].keypoints[k].pt;
       const double z = depth_at(input.depth, p, options.depth_scale);
+      if (z > 0) candidates.push_back({back_project(cam, p, z), static_cast<int>(k), -1, z, d0[k]});
+      if (m[k].first < 0) continue;
+      ++det.object_stats[static_cast<std::size_t>(m[k].first)].left_matches;
       if (!(z > 0)) continue;
       det.correspondences.push_back(
           {m[k].first, m[k].second, back_project(cam, p, z), static_cast<int>(k), -1, z});
@@ -226,21 +283,52 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
   step("database matches");
   if (det.correspondences.empty())
     det.warnings.push_back("no keypoint matched the object database");
+  const std::size_t ratio_matches = det.correspondences.size();
+  for (std::size_t k = 0; k < ratio_matches; ++k)
+    ++det.object_stats[static_cast<std::size_t>(det.correspondences[k].db_object)].correspondences;
+  DetectOptions seed_options = options;
+  seed_options.min_inliers = std::min(options.seed_inliers, options.min_inliers);
   // Steps 3-9: per database object, hypotheses from triples, clustered and refined.
   for (std::size_t o = 0; o < db.objects.size(); ++o) {
     std::vector<int> corr;
-    for (std::size_t k = 0; k < det.correspondences.size(); ++k)
+    for (std::size_t k = 0; k < ratio_matches; ++k)
       if (det.correspondences[k].db_object == static_cast<int>(o))
         corr.push_back(static_cast<int>(k));
     const DbObject& obj = db.objects[o];
-    std::vector<PoseCluster> clusters =
-        pose_clusters(det.correspondences, corr, obj, options, options.seed * 1000 + o);
+    ObjectMatchStats& stats = det.object_stats[o];
+    std::vector<PoseCluster> seeds =
+        pose_clusters(det.correspondences, corr, obj, seed_options, options.seed * 1000 + o);
+    // Guided matching from each seed pose; then clusters that became one pose are one.
+    std::vector<PoseCluster> clusters;
+    for (auto& c : seeds) {
+      stats.best_seed = std::max(stats.best_seed, static_cast<int>(c.inliers.size()));
+      if (!refine_guided(c, obj, static_cast<int>(o), candidates, f[0].descriptors,
+                         input.stereo() ? f[1].descriptors : cv::Mat(), options,
+                         det.correspondences))
+        continue;
+      stats.best_guided = std::max(stats.best_guided, static_cast<int>(c.inliers.size()));
+      bool dup = false;
+      for (const auto& u : clusters)
+        if ((u.sensor_from_object.translation() - c.sensor_from_object.translation()).norm() <
+                options.cluster_m / 4 &&
+            Eigen::AngleAxisd(u.sensor_from_object.linear().transpose() *
+                              c.sensor_from_object.linear())
+                        .angle() *
+                    180.0 / 3.141592653589793 <
+                options.cluster_deg / 4)
+          dup = true;
+      if (!dup) clusters.push_back(std::move(c));
+    }
+    std::stable_sort(clusters.begin(), clusters.end(),
+                     [](const PoseCluster& a, const PoseCluster& b) {
+                       return a.inliers.size() > b.inliers.size();
+                     });
     // Clusters near an earlier one (centres closer than the box's half diagonal) are its other
     // hypotheses; the rest are further objects with the same texture, when at least
     // min_inliers of their inliers belong to no earlier object (else they are a wrong pose
     // through some of its points, and dropped).
     std::vector<DetectedObject> found;
-    std::vector<bool> claimed(det.correspondences.size(), false);
+    std::vector<bool> claimed(det.keypoints[0].size(), false);  // by left keypoint
     for (auto& c : clusters) {
       DetectedObject* home = nullptr;
       for (auto& d : found)
@@ -249,16 +337,27 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
                 .norm() < obj.half_extents.norm())
           home = &d;
       if (home == nullptr) {
+        // A new object with few inliers needs most points on its box to agree with it.
+        if (static_cast<int>(c.inliers.size()) < 2 * options.min_inliers &&
+            c.score < options.min_score)
+          continue;
         int own = 0;
-        for (int k : c.inliers) own += claimed[static_cast<std::size_t>(k)] ? 0 : 1;
+        for (int k : c.inliers)
+          own += claimed[static_cast<std::size_t>(
+                     det.correspondences[static_cast<std::size_t>(k)].left)]
+                     ? 0
+                     : 1;
         if (own < options.min_inliers) continue;
         found.push_back({static_cast<int>(o), {}});
         home = &found.back();
-        for (int k : c.inliers) claimed[static_cast<std::size_t>(k)] = true;
+        for (int k : c.inliers)
+          claimed[static_cast<std::size_t>(det.correspondences[static_cast<std::size_t>(k)].left)] =
+              true;
       }
       if (static_cast<int>(home->hypotheses.size()) < options.max_hypotheses)
         home->hypotheses.push_back(std::move(c));
     }
+    stats.detected = static_cast<int>(found.size());
     for (auto& d : found) det.objects.push_back(std::move(d));
   }
   step("pose hypotheses");

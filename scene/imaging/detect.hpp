@@ -27,14 +27,25 @@
 namespace ksmc::scene {
 
 struct DetectOptions {
-  std::uint64_t seed = 1;     ///< triple draws, table RANSAC, FLANN trees
-  double db_ratio = 0.85;     ///< Lowe's ratio for database matches
+  std::uint64_t seed = 1;  ///< triple draws, table RANSAC, FLANN trees
+  double db_ratio = 0.85;  ///< Lowe's ratio for database matches
+  /// SIFT's contrast threshold in the images (OpenCV's default 0.04; the faces are shaded, so
+  /// lower finds keypoints on the darker ones).
+  double sift_contrast = 0.02;
   double stereo_ratio = 0.9;  ///< Lowe's ratio for stereo matches
   double epipolar_px = 2.0;   ///< stereo candidates lie this close to the epipolar line
   int iterations = 300;       ///< triples drawn per database object
   double inlier_m = 0.01;     ///< a match agrees with a pose within this distance
-  int min_inliers = 6;        ///< a cluster needs this many inliers to become a hypothesis
-  double cluster_m = 0.02;    ///< hypotheses closer than this (and cluster_deg) cluster
+  int min_inliers = 6;        ///< a hypothesis needs this many inliers after guided matching
+  /// A detection with fewer than 2 x min_inliers inliers needs at least this score (the
+  /// fraction of the 3D points on its box's surface that match it).
+  double min_score = 0.35;
+  int seed_inliers = 4;  ///< a cluster needs this many to be tried by guided matching
+  /// Guided matching: a 3D point that a pose puts on a database point of the object matches it
+  /// when their descriptor distance is at most this factor times the point's distance to its
+  /// nearest neighbour in the whole database.
+  double guided_factor = 1.3;
+  double cluster_m = 0.02;  ///< hypotheses closer than this (and cluster_deg) cluster
   double cluster_deg = 10.0;
   int max_hypotheses = 4;         ///< per object, best first
   double depth_scale = 0.001;     ///< metres per unit of the depth image (RGB-D)
@@ -63,6 +74,25 @@ struct Correspondence {
   Eigen::Vector3d sensor = Eigen::Vector3d::Zero();
   int left = -1, right = -1;  ///< keypoint indices (right -1 for RGB-D)
   double depth_m = 0;         ///< RGB-D: measured depth along the camera axis, else 0
+  bool guided = false;        ///< found by guided matching (not by the ratio test)
+};
+
+/// A sensor-frame 3D point of the image (stereo match or RGB-D keypoint with depth) that guided
+/// matching may match to a database point.
+struct Point3dCandidate {
+  Eigen::Vector3d sensor = Eigen::Vector3d::Zero();
+  int left = -1, right = -1;  ///< keypoint indices (right -1 for RGB-D)
+  double depth_m = 0;
+  float nearest_sq = 0;  ///< squared descriptor distance to the nearest database descriptor
+};
+
+/// Per database object: how far its matches got (docs/scene-detect.md "Why objects are missed").
+struct ObjectMatchStats {
+  int left_matches = 0;     ///< left keypoints whose database match (ratio test) is this object
+  int correspondences = 0;  ///< stereo-consistent (RGB-D: with depth) matches
+  int best_seed = 0;        ///< inliers of the best pose cluster before guided matching
+  int best_guided = 0;      ///< inliers of the best hypothesis after guided matching
+  int detected = 0;         ///< objects detected
 };
 
 struct PoseCluster {
@@ -80,8 +110,9 @@ struct DetectedObject {
 struct Detection {
   std::vector<cv::KeyPoint> keypoints[2];           ///< left (or colour) and right
   std::vector<std::pair<int, int>> stereo_matches;  ///< (left, right)
-  std::vector<Correspondence> correspondences;
+  std::vector<Correspondence> correspondences;      ///< ratio-test matches first, then guided ones
   std::vector<DetectedObject> objects;
+  std::vector<ObjectMatchStats> object_stats;  ///< per database object
   bool has_table = false;
   Pose T_sensor_table = Pose::Identity();
   Eigen::Vector3d table_half_extents{0.6, 0.4, 0.02};
@@ -117,6 +148,19 @@ struct Detection {
                                                      const DetectOptions& options,
                                                      std::uint64_t seed);
 
+/// Guided matching (guided_match.cpp): the candidates that `pose` puts within `tol` of a
+/// database point of object `db_object` whose descriptor is close (options.guided_factor),
+/// appended to `all` as guided correspondences (the nearest such database point each);
+/// returns their indices into `all`. `on_surface` (when given) gets the number of candidates on
+/// the box's surface (within `tol`).
+[[nodiscard]] std::vector<int> guided_matches(const Pose& pose, const DbObject& object,
+                                              int db_object,
+                                              const std::vector<Point3dCandidate>& candidates,
+                                              const cv::Mat& left_desc, const cv::Mat& right_desc,
+                                              double tol, const DetectOptions& options,
+                                              std::vector<Correspondence>& all,
+                                              int* on_surface = nullptr);
+
 /// Rigid transform (Umeyama, no scale) taking model points onto sensor points (3 x N each).
 [[nodiscard]] Pose rigid_fit(const Eigen::Matrix3Xd& model, const Eigen::Matrix3Xd& sensor);
 
@@ -143,7 +187,8 @@ struct PlaneFit {
                                     const std::vector<std::string>& image_paths);
 
 /// The pictures of the paper's pose-estimation figure as (file name, PNG bytes): stereo
-/// matches, database matches per object (left and right), hypotheses over the left image.
+/// matches, database matches per object (left and right), hypotheses over the left image;
+/// and `matches.json`, every database match (object, model and sensor point, left pixel).
 [[nodiscard]] std::vector<std::pair<std::string, std::vector<unsigned char>>> debug_pictures(
     const Detection& det, const DetectInput& input, const ObjectDb& db);
 

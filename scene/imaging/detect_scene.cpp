@@ -72,16 +72,29 @@ Scene detection_scene(const Detection& det, const DetectInput& input, const Obje
   for (std::size_t i = 0; i < s.objects.size(); ++i)
     s.objects[i].pose_table = refine_pose(likelihood, i, s.objects[i].pose_table);
   nlohmann::json per_object = nlohmann::json::object();
+  nlohmann::json stats = nlohmann::json::object();
+  std::size_t ratio_matches = 0;
   for (const auto& c : det.correspondences) {
+    if (c.guided) continue;
+    ++ratio_matches;
     const std::string& name = db.objects[static_cast<std::size_t>(c.db_object)].name;
     per_object[name] = per_object.value(name, 0) + 1;
+  }
+  for (std::size_t o = 0; o < det.object_stats.size() && o < db.objects.size(); ++o) {
+    const ObjectMatchStats& st = det.object_stats[o];
+    stats[db.objects[o].name] = {{"database_matches", st.left_matches},
+                                 {"stereo_consistent", st.correspondences},
+                                 {"best_seed_cluster", st.best_seed},
+                                 {"best_guided", st.best_guided},
+                                 {"detected", st.detected}};
   }
   nlohmann::json prov = {{"generator", "ksmc scene detect"},
                          {"database_matches_per_object", per_object},
                          {"table_points", det.table_points},
                          {"table_inliers", det.table_inliers},
                          {"stereo_matches", det.stereo_matches.size()},
-                         {"database_matches", det.correspondences.size()}};
+                         {"database_matches", ratio_matches},
+                         {"match_stats_per_object", stats}};
   s.provenance_json = prov.dump();
   return s;
 }

@@ -60,6 +60,10 @@ DbObject make_db_object(const std::string& name, const std::string& cls,
     cv::Mat grey;
     cv::cvtColor(tex, grey, cv::COLOR_BGR2GRAY);
     const FaceFrame frame = box_face(half_extents, f);
+    // The keypoints of the first view (the texture as it is) in texture pixels: a keypoint of a
+    // smaller view that is the same blob takes its position, which is the more precise one (a
+    // face point is then one place in every view; docs/scene-detect.md "Object database").
+    std::vector<cv::KeyPoint> full;
     for (const auto& view : kDbViews) {
       // The face as a camera sees it from further away (scale) and obliquely (one axis
       // shortened): warp, smooth what is shrunk, detect, and take the keypoints back.
@@ -83,9 +87,27 @@ DbObject make_db_object(const std::string& name, const std::string& cls,
         kps.resize(static_cast<std::size_t>(options.max_keypoints_per_face));
       cv::Mat d;
       sift->compute(warped, kps, d);
+      const bool first = full.empty() && sx == 1 && sy == 1;
       for (const auto& k : kps) {
-        const Eigen::Vector3d p = face_point(frame, (k.pt.x + 0.5) / sx - 0.5,
-                                             (k.pt.y + 0.5) / sy - 0.5, tex.cols, tex.rows);
+        cv::Point2f t((k.pt.x + 0.5F) / static_cast<float>(sx) - 0.5F,
+                      (k.pt.y + 0.5F) / static_cast<float>(sy) - 0.5F);
+        if (first) {
+          full.emplace_back(t, k.size);
+        } else {
+          const float size = k.size / static_cast<float>(std::sqrt(sx * sy));
+          const float reach = std::max(1.0F, 0.15F * size);
+          float best = reach * reach;
+          cv::Point2f snapped = t;
+          for (const auto& q : full) {
+            const float d2 = (q.pt.x - t.x) * (q.pt.x - t.x) + (q.pt.y - t.y) * (q.pt.y - t.y);
+            if (d2 <= best && q.size > 0.6F * size && q.size < 1.6F * size) {
+              best = d2;
+              snapped = q.pt;
+            }
+          }
+          t = snapped;
+        }
+        const Eigen::Vector3d p = face_point(frame, t.x, t.y, tex.cols, tex.rows);
         pts.insert(pts.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
                                static_cast<float>(p.z())});
         faces.push_back(f);

@@ -75,11 +75,40 @@ std::vector<PoseCluster> pose_clusters(const std::vector<Correspondence>& all,
   const int n = static_cast<int>(corr.size());
   if (n < 3) return out;
   cv::RNG rng(seed);
+  // Most matches of an object are often wrong (similar shapes elsewhere in the image), so
+  // triples are drawn from pairs that agree: matches whose distance in the sensor frame is that
+  // of their model points (within 2 x inlier_m; both at most the box's diagonal apart). The
+  // first match at random, the second among its partners, the third among the partners of both.
+  const double diagonal = 2 * object.half_extents.norm() + options.inlier_m;
+  std::vector<std::vector<int>> partners(static_cast<std::size_t>(n));
+  std::vector<std::vector<char>> agree(static_cast<std::size_t>(n),
+                                       std::vector<char>(static_cast<std::size_t>(n), 0));
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const Correspondence& a = all[static_cast<std::size_t>(corr[static_cast<std::size_t>(i)])];
+      const Correspondence& b = all[static_cast<std::size_t>(corr[static_cast<std::size_t>(j)])];
+      const double ds = (a.sensor - b.sensor).norm();
+      const double dm = (object.point(a.db_point) - object.point(b.db_point)).norm();
+      if (ds > diagonal || dm < 0.005 || std::abs(ds - dm) > 2 * options.inlier_m) continue;
+      partners[static_cast<std::size_t>(i)].push_back(j);
+      partners[static_cast<std::size_t>(j)].push_back(i);
+      agree[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = 1;
+      agree[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] = 1;
+    }
   std::vector<Hypothesis> hyps;
   for (int it = 0; it < options.iterations; ++it) {
-    std::array<int, 3> t{rng.uniform(0, n), rng.uniform(0, n), rng.uniform(0, n)};
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
-    for (int& k : t) k = corr[static_cast<std::size_t>(k)];
+    const int i = rng.uniform(0, n);
+    const auto& pi = partners[static_cast<std::size_t>(i)];
+    if (pi.size() < 2) continue;
+    const int j = pi[static_cast<std::size_t>(rng.uniform(0, static_cast<int>(pi.size())))];
+    std::vector<int> common;
+    for (int k : pi)
+      if (k != j && agree[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)] != 0)
+        common.push_back(k);
+    if (common.empty()) continue;
+    const int k = common[static_cast<std::size_t>(rng.uniform(0, static_cast<int>(common.size())))];
+    std::array<int, 3> t{corr[static_cast<std::size_t>(i)], corr[static_cast<std::size_t>(j)],
+                         corr[static_cast<std::size_t>(k)]};
     if (!consistent_triple(t, all, object, options.inlier_m)) continue;
     const Pose pose = fit_on({t[0], t[1], t[2]}, all, object);
     const int inl = static_cast<int>(inliers_of(pose, all, corr, object, options.inlier_m).size());

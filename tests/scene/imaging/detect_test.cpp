@@ -57,6 +57,80 @@ void expect_found(bool rgbd) {
 TEST(Detect, StereoFindsBothBoxes) { expect_found(false); }
 TEST(Detect, RgbdFindsBothBoxes) { expect_found(true); }
 
+/// A box of 8 x 6 x 4 cm whose database holds `n` points on its +z face, descriptor i all
+/// `i + 1` (distinct, far apart).
+DbObject grid_object(int n) {
+  DbObject o;
+  o.name = "grid";
+  o.half_extents = {0.04, 0.03, 0.02};
+  o.points = cv::Mat(n, 3, CV_32F);
+  o.faces = cv::Mat(n, 1, CV_32S, cv::Scalar(4));
+  o.descriptors = cv::Mat(n, 128, CV_32F);
+  for (int i = 0; i < n; ++i) {
+    o.points.at<float>(i, 0) = static_cast<float>(-0.035 + 0.07 * (i % 5) / 4.0);
+    o.points.at<float>(i, 1) = static_cast<float>(-0.025 + 0.05 * (i / 5) / 3.0);
+    o.points.at<float>(i, 2) = 0.02F;
+    o.descriptors.row(i).setTo(static_cast<float>(i + 1));
+  }
+  return o;
+}
+
+Pose test_pose() {
+  Pose p = Pose::Identity();
+  p.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  p.translation() = Eigen::Vector3d(0.05, -0.02, 0.8);
+  return p;
+}
+
+TEST(Detect, TriplesFindAPoseAmongManyWrongMatches) {
+  const DbObject o = grid_object(20);
+  const Pose truth = test_pose();
+  std::vector<Correspondence> all;
+  cv::RNG rng(3);
+  for (int i = 0; i < 8; ++i) all.push_back({0, i, truth * o.point(i), i, i, 0.0});
+  for (int i = 0; i < 80; ++i)  // wrong matches spread over half a metre
+    all.push_back({0, rng.uniform(0, 20),
+                   Eigen::Vector3d(rng.uniform(-0.25, 0.25), rng.uniform(-0.25, 0.25),
+                                   0.8 + rng.uniform(-0.2, 0.2)),
+                   100 + i, 100 + i, 0.0});
+  std::vector<int> corr(all.size());
+  for (std::size_t i = 0; i < corr.size(); ++i) corr[i] = static_cast<int>(i);
+  DetectOptions opt;
+  const auto clusters = pose_clusters(all, corr, o, opt, 7);
+  ASSERT_FALSE(clusters.empty());
+  EXPECT_GE(clusters.front().inliers.size(), 8u);
+  EXPECT_LT((clusters.front().sensor_from_object.translation() - truth.translation()).norm(), 1e-3);
+}
+
+TEST(Detect, GuidedMatchingTakesPointsOnTheBoxWithAgreeingDescriptors) {
+  const DbObject o = grid_object(20);
+  const Pose truth = test_pose();
+  cv::Mat left(6, 128, CV_32F);
+  std::vector<Point3dCandidate> cand;
+  auto add = [&](int row, const Eigen::Vector3d& p, float desc, float nearest_sq) {
+    left.row(row).setTo(desc);
+    cand.push_back({p, row, -1, 0.0, nearest_sq});
+  };
+  // Rows 0-2: on database points 3, 4, 5 with their descriptors (their global nearest neighbour
+  // as close): matched. Row 3: point 6's place, descriptor far from it: not matched. Row 4:
+  // point 7's place but 3 cm above the face: not on the box. Row 5: descriptor close to point 8
+  // but a much closer one elsewhere in the database: not matched.
+  for (int i = 0; i < 3; ++i) add(i, truth * o.point(3 + i), static_cast<float>(4 + i), 0.0F);
+  add(3, truth * o.point(6), 50.0F, 1.0F);
+  add(4, truth * (o.point(7) + Eigen::Vector3d(0, 0, 0.03)), 8.0F, 0.0F);
+  add(5, truth * o.point(8), 9.5F, 1.0F);
+  std::vector<Correspondence> all;
+  DetectOptions opt;
+  int surface = 0;
+  const auto idx = guided_matches(truth, o, 0, cand, left, cv::Mat(), 0.006, opt, all, &surface);
+  ASSERT_EQ(idx.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(all[static_cast<std::size_t>(idx[static_cast<std::size_t>(i)])].db_point, 3 + i);
+    EXPECT_TRUE(all[static_cast<std::size_t>(idx[static_cast<std::size_t>(i)])].guided);
+  }
+  EXPECT_EQ(surface, 5);
+}
+
 TEST(Detect, RigidFitRecoversATransform) {
   Pose t = Pose::Identity();
   t.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
