@@ -36,7 +36,7 @@ struct DetectOptions {
   double epipolar_px = 2.0;   ///< stereo candidates lie this close to the epipolar line
   int iterations = 300;       ///< triples drawn per database object
   double inlier_m = 0.01;     ///< a match agrees with a pose within this distance
-  int min_inliers = 6;        ///< a hypothesis needs this many inliers after guided matching
+  int min_inliers = 10;       ///< a hypothesis needs this many inliers after guided matching
   /// A detection with fewer than 2 x min_inliers inliers needs at least this score (the
   /// fraction of the 3D points on its box's surface that match it).
   double min_score = 0.35;

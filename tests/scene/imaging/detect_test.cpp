@@ -96,6 +96,7 @@ TEST(Detect, TriplesFindAPoseAmongManyWrongMatches) {
   std::vector<int> corr(all.size());
   for (std::size_t i = 0; i < corr.size(); ++i) corr[i] = static_cast<int>(i);
   DetectOptions opt;
+  opt.min_inliers = 6;
   const auto clusters = pose_clusters(all, corr, o, opt, 7);
   ASSERT_FALSE(clusters.empty());
   EXPECT_GE(clusters.front().inliers.size(), 8u);
