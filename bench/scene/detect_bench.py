@@ -117,24 +117,11 @@ def add_twin(truth, rng):
     if not cands:
         return None
     a = rng.choice(cands)
-    ra = math.hypot(a["half_extents"][0], a["half_extents"][1])
-    th = truth["table"]["half_extents"]
-    cam = truth["cameras"][0]
     t_a = pose_of(a["pose"])[1]
-    for _ in range(200):
-        d, phi = rng.uniform(0.08, 0.3), rng.uniform(0, 2 * math.pi)
-        x, y = t_a[0] + d * math.cos(phi), t_a[1] + d * math.sin(phi)
-        if abs(x) > th[0] - ra or abs(y) > th[1] - ra:
-            continue
-        if any(math.hypot(x - pose_of(o["pose"])[1][0], y - pose_of(o["pose"])[1][1])
-               < ra + math.hypot(o["half_extents"][0], o["half_extents"][1]) + 0.01
-               for o in truth["objects"]):
-            continue
+    spot = free_spot(truth, truth["objects"], t_a, math.hypot(a["half_extents"][0], a["half_extents"][1]), rng)
+    if spot is not None:
         r = rot_z(rng.uniform(-math.pi, math.pi))
-        pose = {"R": [v for row in r for v in row], "t": [x, y, t_a[2]]}
-        (u, v), z = project(cam, sensor_pose(truth, pose), (0, 0, 0))
-        if not (z > 0 and 40 < u < cam["width"] - 40 and 40 < v < cam["height"] - 40):
-            continue
+        pose = {"R": [v for row in r for v in row], "t": [spot[0], spot[1], t_a[2]]}
         twin = json.loads(json.dumps(a))
         twin["id"] = str(1 + max(int(o["id"]) for o in truth["objects"] if o["id"].isdigit()))
         twin["class"] = a["id"]
@@ -146,26 +133,52 @@ def add_twin(truth, rng):
     return None
 
 
+def free_spot(scene, objects, near, radius, rng):
+    """A table-frame (x, y) 8-30 cm from `near`, on the table, clear of `objects`' footprints by
+    1 cm, whose point at the table top camera 0 sees 40 px inside the image; or None."""
+    th = scene["table"]["half_extents"]
+    cam = scene["cameras"][0]
+    for _ in range(200):
+        d, phi = rng.uniform(0.08, 0.3), rng.uniform(0, 2 * math.pi)
+        x, y = near[0] + d * math.cos(phi), near[1] + d * math.sin(phi)
+        if abs(x) > th[0] - radius or abs(y) > th[1] - radius:
+            continue
+        if any(math.hypot(x - pose_of(o["pose"])[1][0], y - pose_of(o["pose"])[1][1])
+               < radius + math.hypot(o["half_extents"][0], o["half_extents"][1]) + 0.01
+               for o in objects):
+            continue
+        (u, v), z = project(cam, sensor_pose(scene, {"R": [1, 0, 0, 0, 1, 0, 0, 0, 1], "t": [x, y, 0]}),
+                            (0, 0, 0))
+        if z > 0 and 40 < u < cam["width"] - 40 and 40 < v < cam["height"] - 40:
+            return x, y
+    return None
+
+
 def plant_wrong_detection(det, rng):
-    """Adds to a detected scene a copy of one of its detections, moved where it cannot be: sunk
-    into the table by 40-60 % of its height, or tilted by 20-35 degrees about a horizontal axis
-    so that it cuts into the table; its keypoints are those of the copy reprojected into every
-    camera (a consistent, wrong detection). Returns its id, or None."""
+    """Adds to a detected scene a copy of one of its detections at a free place on the table,
+    where it cannot be: sunk into the table by 40-60 % of its height, or tilted by 20-35 degrees
+    about a horizontal axis and cutting into the table by 15-30 % of its height; its keypoints are those of the copy
+    reprojected into every camera (a consistent, wrong detection). Returns its id, or None."""
     if not det["objects"]:
         return None
     d = rng.choice(det["objects"])
     r, t = pose_of(d["pose"])
     h = d["half_extents"]
-    lowest = min(sum(r[2][k] * s[k] * h[k] for k in range(3))
-                 for s in [(sx, sy, sz) for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    height = -lowest  # from the centre down to the lowest corner
+    spot = free_spot(det, det["objects"], t, math.hypot(h[0], h[1]), rng)
+    if spot is None:
+        return None
     if rng.random() < 0.5:
-        t = [t[0], t[1], t[2] - rng.uniform(0.4, 0.6) * 2 * height]
+        sink = rng.uniform(0.4, 0.6)
     else:
         phi = rng.uniform(0, 2 * math.pi)
         rt = rot_axis((math.cos(phi), math.sin(phi), 0), math.radians(rng.uniform(20, 35)))
         r = [[sum(rt[i][k] * r[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
-        t = [t[0], t[1], t[2] - 0.3 * height]
+        sink = rng.uniform(0.15, 0.3)
+    lowest = min(sum(r[2][k] * s[k] * h[k] for k in range(3))
+                 for s in [(sx, sy, sz) for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    height = -lowest  # from the centre down to the lowest corner
+    # The lowest corner `sink` x twice that below the table top (the box's height is 2 x height).
+    t = [spot[0], spot[1], height * (1 - 2 * sink)]
     p = json.loads(json.dumps(d))
     p["id"] = str(1 + max(int(o["id"]) for o in det["objects"] if o["id"].isdigit()))
     p["pose"] = {"R": [v for row in r for v in row], "t": t}
