@@ -143,6 +143,40 @@ bool refine_guided(PoseCluster& pc, const DbObject& object, int db_object,
   return true;
 }
 
+/// RGB-D free-space check: the fraction of sample points on the box's faces that face the camera
+/// (projected into the image, with a measured depth) behind which the depth image sees further
+/// than 2 cm: a box there would hide what the camera sees. 0 when no sample has a depth.
+double see_through_fraction(const Pose& sensor_from_object, const Eigen::Vector3d& h,
+                            const Camera& cam, const cv::Mat& depth, double scale) {
+  const Pose cam_from_object = cam.T_sensor_camera.inverse() * sensor_from_object;
+  const Eigen::Vector3d eye = cam_from_object.inverse().translation();  // camera in box frame
+  int valid = 0, through = 0;
+  for (int face = 0; face < 6; ++face) {
+    const int a = face / 2;
+    const double sgn = face % 2 == 0 ? 1.0 : -1.0;
+    if (sgn * (eye[a] - sgn * h[a]) <= 0) continue;  // faces away from the camera
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    for (int i = 0; i < 7; ++i)
+      for (int j = 0; j < 7; ++j) {
+        Eigen::Vector3d q;
+        q[a] = sgn * h[a];
+        q[b] = h[b] * (-0.85 + 1.7 * i / 6.0);
+        q[c] = h[c] * (-0.85 + 1.7 * j / 6.0);
+        const Eigen::Vector3d pc = cam_from_object * q;
+        if (!(pc.z() > 0)) continue;
+        const Eigen::Vector3d px = cam.K * pc;
+        const int u = static_cast<int>(std::lround(px.x() / px.z()));
+        const int v = static_cast<int>(std::lround(px.y() / px.z()));
+        if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
+        const double z = depth.at<std::uint16_t>(v, u) * scale;
+        if (!(z > 0)) continue;
+        ++valid;
+        if (z > pc.z() + 0.02) ++through;
+      }
+  }
+  return valid > 0 ? static_cast<double>(through) / valid : 0.0;
+}
+
 }  // namespace
 
 std::string DetectOptions::validate() const {
@@ -154,6 +188,7 @@ std::string DetectOptions::validate() const {
   if (min_inliers < 3) return "min_inliers: expected at least 3";
   if (!(sift_contrast > 0 && sift_contrast < 1)) return "sift_contrast: expected 0 < c < 1";
   if (!(min_score >= 0 && min_score <= 1)) return "min_score: expected 0..1";
+  if (!(max_see_through >= 0 && max_see_through <= 1)) return "max_see_through: expected 0..1";
   if (seed_inliers < 3) return "seed_inliers: expected at least 3";
   if (!(guided_factor >= 1)) return "guided_factor: expected at least 1";
   if (!(depth_scale > 0)) return "depth_scale: expected a positive number";
@@ -336,6 +371,11 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
              c.sensor_from_object.translation())
                 .norm() < obj.half_extents.norm())
           home = &d;
+      // RGB-D: a box through which the depth image sees is not there.
+      if (!input.stereo() &&
+          see_through_fraction(c.sensor_from_object, obj.half_extents, input.rig.camera_at(0),
+                               input.depth, options.depth_scale) > options.max_see_through)
+        continue;
       if (home == nullptr) {
         // A new object with few inliers needs most points on its box to agree with it.
         if (static_cast<int>(c.inliers.size()) < 2 * options.min_inliers &&

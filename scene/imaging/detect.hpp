@@ -40,6 +40,9 @@ struct DetectOptions {
   /// A detection with fewer than 2 x min_inliers inliers needs at least this score (the
   /// fraction of the 3D points on its box's surface that match it).
   double min_score = 0.35;
+  /// RGB-D: a hypothesis is dropped when the depth image sees more than 2 cm behind more than
+  /// this fraction of the points of its box's faces that face the camera (free space).
+  double max_see_through = 0.25;
   int seed_inliers = 4;  ///< a cluster needs this many to be tried by guided matching
   /// Guided matching: a 3D point that a pose puts on a database point of the object matches it
   /// when their descriptor distance is at most this factor times the point's distance to its
