@@ -6,6 +6,7 @@
 # clause, with the growth factor to the previous size, and the peak per clause, whole and above the
 # process's own (the peak RSS of `ksmc --version`: the executable and its libraries).
 #   bench/growth.sh [KSMC] [N ...]     (default: build/cli/ksmc 2000 8000 32000 128000)
+#   GROWTH_REPEATS=K bench/growth.sh ...  (K runs a size, the fastest sampler's figures)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 ksmc=$(realpath "${1:-$root/build/cli/ksmc}")
@@ -26,10 +27,18 @@ for n in "${sizes[@]}"; do
   stats=$("$ksmc" ground "$mln" -e "$tmp/smk$n.db" -q Smokes,Cancer)
   clauses=$(sed -n 's/.*clauses: \([0-9]*\),.*/\1/p' <<<"$stats")
   atoms=$(sed -n 's/^atoms: \([0-9]*\) in the network.*/\1/p' <<<"$stats")
-  /usr/bin/time -f '%e %U %S %M' -o "$tmp/time" "$ksmc" infer "$mln" -e "$tmp/smk$n.db" \
-    -q Smokes,Cancer --samples 1000 --chains 1 --format json -o "$tmp/out.json" 2>/dev/null
-  read -r wall user sys rss <"$tmp/time"
-  sampler=$(python3 -c "import json; print(json.load(open('$tmp/out.json'))['seconds'])")
+  # GROWTH_REPEATS runs per size (default 1): the figures of the run whose sampler was fastest
+  # (a shared machine only adds time).
+  sampler=""
+  for ((r = 0; r < ${GROWTH_REPEATS:-1}; ++r)); do
+    /usr/bin/time -f '%e %U %S %M' -o "$tmp/time" "$ksmc" infer "$mln" -e "$tmp/smk$n.db" \
+      -q Smokes,Cancer --samples 1000 --chains 1 --format json -o "$tmp/out.json" 2>/dev/null
+    s=$(python3 -c "import json; print(json.load(open('$tmp/out.json'))['seconds'])")
+    if [ -z "$sampler" ] || awk -v a="$s" -v b="$sampler" 'BEGIN { exit !(a < b) }'; then
+      sampler=$s
+      read -r wall user sys rss <"$tmp/time"
+    fi
+  done
   per=$(awk -v s="$sampler" -v c="$clauses" 'BEGIN { printf "%.2f", s * 1e9 / 1000 / c }')
   growth=$([ -n "$prev" ] && awk -v a="$per" -v b="$prev" 'BEGIN { printf "%.2fx", a / b }' || echo "-")
   bpc=$(awk -v r="$rss" -v c="$clauses" 'BEGIN { printf "%.0f", r * 1024 / c }')
