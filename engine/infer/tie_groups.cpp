@@ -16,6 +16,36 @@ std::uint64_t pair_key(std::uint32_t a, std::uint32_t b, bool na, bool nb) {
          (na ? 2u : 0u) | (nb ? 1u : 0u);
 }
 
+// Per atom: 1 when it is in `movable` and outside every mutex block.
+std::vector<std::uint8_t> movable_outside_blocks(const GroundNetwork& net,
+                                                 std::span<const std::uint32_t> movable) {
+  std::vector<std::uint8_t> ok(net.num_atoms(), 0);
+  for (std::uint32_t a : movable) {
+    if (net.atom_block(make_id<AtomId>(a)) == GroundNetwork::kNoBlock) ok[a] = 1;
+  }
+  return ok;
+}
+
+// visit(key, clause) for every two-literal clause of two different atoms with ok[atom] != 0, of
+// the hard features of `features` and, with_soft, of their positive-weight soft ones.
+template <typename Visit>
+void for_each_tie_clause(const GroundNetwork& net, std::span<const std::uint32_t> features,
+                         const std::vector<std::uint8_t>& ok, bool with_soft, Visit&& visit) {
+  for (std::uint32_t f : features) {
+    const GroundFeature& feat = net.feature(f);
+    if (!feat.hard && !(with_soft && feat.weight > 0)) continue;
+    for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) {
+      auto lits = net.clause(c);
+      if (lits.size() != 2) continue;
+      Literal x = lits[0], y = lits[1];
+      if (index(x.atom()) == index(y.atom())) continue;
+      if (index(x.atom()) > index(y.atom())) std::swap(x, y);
+      if (ok[index(x.atom())] == 0 || ok[index(y.atom())] == 0) continue;
+      visit(pair_key(index(x.atom()), index(y.atom()), x.negated(), y.negated()), c);
+    }
+  }
+}
+
 struct UnionFind {
   std::vector<std::uint32_t> parent;
   explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
@@ -35,24 +65,10 @@ struct UnionFind {
 TieGroups find_tie_groups(const GroundNetwork& net, std::span<const std::uint32_t> features,
                           std::span<const std::uint32_t> movable, bool with_soft) {
   TieGroups out;
-  std::vector<std::uint8_t> ok(net.num_atoms(), 0);
-  for (std::uint32_t a : movable) {
-    if (net.atom_block(make_id<AtomId>(a)) == GroundNetwork::kNoBlock) ok[a] = 1;
-  }
+  const std::vector<std::uint8_t> ok = movable_outside_blocks(net, movable);
   std::vector<std::uint64_t> pairs;
-  for (std::uint32_t f : features) {
-    const GroundFeature& feat = net.feature(f);
-    if (!feat.hard && !(with_soft && feat.weight > 0)) continue;
-    for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) {
-      auto lits = net.clause(c);
-      if (lits.size() != 2) continue;
-      Literal x = lits[0], y = lits[1];
-      if (index(x.atom()) == index(y.atom())) continue;
-      if (index(x.atom()) > index(y.atom())) std::swap(x, y);
-      if (ok[index(x.atom())] == 0 || ok[index(y.atom())] == 0) continue;
-      pairs.push_back(pair_key(index(x.atom()), index(y.atom()), x.negated(), y.negated()));
-    }
-  }
+  for_each_tie_clause(net, features, ok, with_soft,
+                      [&](std::uint64_t k, std::uint32_t) { pairs.push_back(k); });
   if (pairs.empty()) return out;
   const std::unordered_set<std::uint64_t> present(pairs.begin(), pairs.end());
   UnionFind uf(net.num_atoms());
@@ -97,28 +113,12 @@ TieGroups find_tie_groups(const GroundNetwork& net, std::span<const std::uint32_
 std::vector<MirrorPair> find_mirror_pairs(const GroundNetwork& net,
                                           std::span<const std::uint32_t> features,
                                           std::span<const std::uint32_t> movable) {
-  std::vector<std::uint8_t> ok(net.num_atoms(), 0);
-  for (std::uint32_t a : movable) {
-    if (net.atom_block(make_id<AtomId>(a)) == GroundNetwork::kNoBlock) ok[a] = 1;
-  }
-  // The two-literal clauses of movable atoms outside blocks, keyed by their atoms and signs.
-  // A sorted vector rather than a hash map: 16 B a clause, built once (issue 18: the map was
-  // 14 MB of the peak at 32,000 people of the synthetic smokers).
-  auto for_each_binary = [&](auto&& visit) {
-    for (std::uint32_t f : features) {
-      const GroundFeature& feat = net.feature(f);
-      if (!feat.hard && feat.weight <= 0) continue;  // MC-SAT never enforces these
-      for (std::uint32_t c = feat.clause_begin; c < feat.clause_end; ++c) {
-        auto lits = net.clause(c);
-        if (lits.size() != 2) continue;
-        Literal x = lits[0], y = lits[1];
-        if (index(x.atom()) == index(y.atom())) continue;
-        if (index(x.atom()) > index(y.atom())) std::swap(x, y);
-        if (ok[index(x.atom())] == 0 || ok[index(y.atom())] == 0) continue;
-        visit(pair_key(index(x.atom()), index(y.atom()), x.negated(), y.negated()), c);
-      }
-    }
-  };
+  // The two-literal clauses of movable atoms outside blocks, keyed by their atoms and signs, hard
+  // and positive-weight soft (MC-SAT never enforces the others). A sorted vector rather than a
+  // hash map: 16 B a clause, built once (issue 18: the map was 14 MB of the peak at 32,000 people
+  // of the synthetic smokers).
+  const std::vector<std::uint8_t> ok = movable_outside_blocks(net, movable);
+  auto for_each_binary = [&](auto&& visit) { for_each_tie_clause(net, features, ok, true, visit); };
   std::size_t count = 0;
   for_each_binary([&](std::uint64_t, std::uint32_t) { ++count; });
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;

@@ -105,18 +105,6 @@ bool inside_any(const Eigen::Vector3d& p, const std::vector<DetectedObject>& obj
   return false;
 }
 
-Pose fit_correspondences(const std::vector<int>& idx, const std::vector<Correspondence>& all,
-                         const DbObject& object) {
-  Eigen::Matrix3Xd m(3, static_cast<Eigen::Index>(idx.size()));
-  Eigen::Matrix3Xd s(3, static_cast<Eigen::Index>(idx.size()));
-  for (std::size_t i = 0; i < idx.size(); ++i) {
-    const Correspondence& c = all[static_cast<std::size_t>(idx[i])];
-    m.col(static_cast<Eigen::Index>(i)) = object.point(c.db_point);
-    s.col(static_cast<Eigen::Index>(i)) = c.sensor;
-  }
-  return rigid_fit(m, s);
-}
-
 /// Guided refinement of a pose cluster: guided matches at the pose, refit, again with a tighter
 /// tolerance. False when fewer than min_inliers remain.
 bool refine_guided(PoseCluster& pc, const DbObject& object, int db_object,

@@ -166,6 +166,11 @@ struct Detection {
 
 /// Rigid transform (Umeyama, no scale) taking model points onto sensor points (3 x N each).
 [[nodiscard]] Pose rigid_fit(const Eigen::Matrix3Xd& model, const Eigen::Matrix3Xd& sensor);
+/// rigid_fit of `object`'s database points onto the sensor points of the correspondences `idx`
+/// (indices into `all`).
+[[nodiscard]] Pose fit_correspondences(const std::vector<int>& idx,
+                                       const std::vector<Correspondence>& all,
+                                       const DbObject& object);
 
 struct PlaneFit {
   bool found = false;

@@ -25,18 +25,6 @@ std::vector<int> inliers_of(const Pose& pose, const std::vector<Correspondence>&
   return out;
 }
 
-Pose fit_on(const std::vector<int>& idx, const std::vector<Correspondence>& all,
-            const DbObject& object) {
-  Eigen::Matrix3Xd m(3, static_cast<Eigen::Index>(idx.size()));
-  Eigen::Matrix3Xd s(3, static_cast<Eigen::Index>(idx.size()));
-  for (std::size_t i = 0; i < idx.size(); ++i) {
-    const Correspondence& c = all[static_cast<std::size_t>(idx[i])];
-    m.col(static_cast<Eigen::Index>(i)) = object.point(c.db_point);
-    s.col(static_cast<Eigen::Index>(i)) = c.sensor;
-  }
-  return rigid_fit(m, s);
-}
-
 double angle_deg(const Pose& a, const Pose& b) {
   const Eigen::AngleAxisd d(a.linear().transpose() * b.linear());
   return std::abs(d.angle()) * 180.0 / std::numbers::pi;
@@ -110,7 +98,7 @@ std::vector<PoseCluster> pose_clusters(const std::vector<Correspondence>& all,
     std::array<int, 3> t{corr[static_cast<std::size_t>(i)], corr[static_cast<std::size_t>(j)],
                          corr[static_cast<std::size_t>(k)]};
     if (!consistent_triple(t, all, object, options.inlier_m)) continue;
-    const Pose pose = fit_on({t[0], t[1], t[2]}, all, object);
+    const Pose pose = fit_correspondences({t[0], t[1], t[2]}, all, object);
     const int inl = static_cast<int>(inliers_of(pose, all, corr, object, options.inlier_m).size());
     if (inl >= 3) hyps.push_back({pose, inl});
   }
@@ -138,14 +126,14 @@ std::vector<PoseCluster> pose_clusters(const std::vector<Correspondence>& all,
     Pose pose = seeds[c];
     std::vector<int> inl = inliers_of(pose, all, corr, object, options.inlier_m);
     for (int round = 0; round < 4 && inl.size() >= 3; ++round) {
-      pose = fit_on(inl, all, object);
+      pose = fit_correspondences(inl, all, object);
       const double tol = round < 2 ? options.inlier_m : options.inlier_m * 0.6;
       std::vector<int> next = inliers_of(pose, all, corr, object, tol);
       if (next.size() < 3) break;
       inl = std::move(next);
     }
     if (static_cast<int>(inl.size()) < options.min_inliers) continue;
-    pose = fit_on(inl, all, object);
+    pose = fit_correspondences(inl, all, object);
     int near = 0;
     for (int k : corr)
       if ((all[static_cast<std::size_t>(k)].sensor - pose.translation()).norm() <= radius) ++near;
@@ -171,6 +159,18 @@ std::vector<PoseCluster> pose_clusters(const std::vector<Correspondence>& all,
     if (!dup) unique.push_back(std::move(pc));
   }
   return unique;
+}
+
+Pose fit_correspondences(const std::vector<int>& idx, const std::vector<Correspondence>& all,
+                         const DbObject& object) {
+  Eigen::Matrix3Xd m(3, static_cast<Eigen::Index>(idx.size()));
+  Eigen::Matrix3Xd s(3, static_cast<Eigen::Index>(idx.size()));
+  for (std::size_t i = 0; i < idx.size(); ++i) {
+    const Correspondence& c = all[static_cast<std::size_t>(idx[i])];
+    m.col(static_cast<Eigen::Index>(i)) = object.point(c.db_point);
+    s.col(static_cast<Eigen::Index>(i)) = c.sensor;
+  }
+  return rigid_fit(m, s);
 }
 
 }  // namespace ksmc::scene
