@@ -53,9 +53,8 @@ Scene thirty_object_scene() {
   return s;
 }
 
-void BM_ComputeEvidence30(benchmark::State& state) {
-  const Scene s = thirty_object_scene();
-  const EvidenceOptions options;
+// compute_evidence of the 30-object scene with `options`, the contact atoms as a counter.
+void run_evidence30(benchmark::State& state, const Scene& s, const EvidenceOptions& options) {
   std::size_t contacts = 0;
   for (auto _ : state) {
     SceneEvidence ev = compute_evidence(s, options);
@@ -64,96 +63,18 @@ void BM_ComputeEvidence30(benchmark::State& state) {
   }
   state.counters["contact_atoms"] = static_cast<double>(contacts);
 }
-BENCHMARK(BM_ComputeEvidence30)->Unit(benchmark::kMicrosecond);
 
-// Evidence under pose uncertainty (issue #14): every object with a monocular-like covariance
-// (16 mm along a line of sight 40 degrees below the horizontal, 3 mm across), K = 2 / 1.
-void BM_ComputeEvidence30Uncertainty(benchmark::State& state) {
-  const Scene s = thirty_object_scene();
-  EvidenceOptions options;
-  options.uncertainty_k = 2;
-  options.intersect_uncertainty_k = 1;
-  const Eigen::Vector3d los = Eigen::Vector3d(0, std::cos(0.7), -std::sin(0.7)).normalized();
-  const Eigen::Matrix3d cov = 0.016 * 0.016 * los * los.transpose() +
-                              0.003 * 0.003 * (Eigen::Matrix3d::Identity() - los * los.transpose());
-  options.position_covariance.assign(s.objects.size(), cov);
-  options.tilt_sigma_rad.assign(s.objects.size(), 0.03);
-  std::size_t contacts = 0;
-  for (auto _ : state) {
-    SceneEvidence ev = compute_evidence(s, options);
-    contacts = std::count(ev.contact.begin(), ev.contact.end(), std::uint8_t{1});
-    benchmark::DoNotOptimize(ev);
-  }
-  state.counters["contact_atoms"] = static_cast<double>(contacts);
-}
-BENCHMARK(BM_ComputeEvidence30Uncertainty)->Unit(benchmark::kMicrosecond);
-
-// The MLN prior of the 30-object scene's scene graph (issue #14 target: <= 20 ms), uncached:
-// evidence, grounding and the exact reduction (elimination) each run.
-void BM_Prior30(benchmark::State& state) {
-  const Scene s = thirty_object_scene();
+// The MLN prior of the 30-object scene's scene graph under the rules file `rules` (relative to
+// the source folder), uncached: evidence, grounding and the exact reduction each run.
+void run_prior30(benchmark::State& state, const Scene& s, const std::string& rules,
+                 const MlnPriorOptions& prior_options) {
   grammar::SourceManager sources;
   grammar::Diagnostics diags;
-  auto sm =
-      load_scene_rules(std::string(KSMC_SOURCE_DIR) + "/rules/tabletop.mln", s, sources, diags);
+  auto sm = load_scene_rules(std::string(KSMC_SOURCE_DIR) + "/" + rules, s, sources, diags);
   if (!sm) {
-    state.SkipWithError("rules/tabletop.mln did not load");
+    state.SkipWithError((rules + " did not load").c_str());
     return;
   }
-  std::vector<Pose> poses;
-  for (const auto& o : s.objects) poses.push_back(o.pose_table);
-  double log_prior = 0;
-  for (auto _ : state) {
-    MlnScenePrior prior(s, *sm);
-    log_prior = prior.evaluate(poses).log_prior;
-    benchmark::DoNotOptimize(log_prior);
-  }
-  state.counters["log_prior"] = log_prior;
-}
-BENCHMARK(BM_Prior30)->Unit(benchmark::kMillisecond);
-
-// The command line's evidence (issue #14, session 8): K = 2.5 / 2.5, footprints for higher
-// (1 cm), rest heights; the same monocular-like covariances.
-EvidenceOptions command_line_evidence(const Scene& s) {
-  EvidenceOptions options;
-  options.uncertainty_k = 2.5;
-  options.intersect_uncertainty_k = 2.5;
-  options.higher_overlap_m = 0.01;
-  options.rest_heights = true;
-  const Eigen::Vector3d los = Eigen::Vector3d(0, std::cos(0.7), -std::sin(0.7)).normalized();
-  const Eigen::Matrix3d cov = 0.016 * 0.016 * los * los.transpose() +
-                              0.003 * 0.003 * (Eigen::Matrix3d::Identity() - los * los.transpose());
-  options.position_covariance.assign(s.objects.size(), cov);
-  options.tilt_sigma_rad.assign(s.objects.size(), 0.03);
-  return options;
-}
-
-void BM_ComputeEvidence30CommandLine(benchmark::State& state) {
-  const Scene s = thirty_object_scene();
-  const EvidenceOptions options = command_line_evidence(s);
-  std::size_t contacts = 0;
-  for (auto _ : state) {
-    SceneEvidence ev = compute_evidence(s, options);
-    contacts = std::count(ev.contact.begin(), ev.contact.end(), std::uint8_t{1});
-    benchmark::DoNotOptimize(ev);
-  }
-  state.counters["contact_atoms"] = static_cast<double>(contacts);
-}
-BENCHMARK(BM_ComputeEvidence30CommandLine)->Unit(benchmark::kMicrosecond);
-
-// BM_Prior30 with the command line's evidence and rules/tabletop_extended.mln.
-void BM_Prior30CommandLine(benchmark::State& state) {
-  const Scene s = thirty_object_scene();
-  grammar::SourceManager sources;
-  grammar::Diagnostics diags;
-  auto sm = load_scene_rules(std::string(KSMC_SOURCE_DIR) + "/rules/tabletop_extended.mln", s,
-                             sources, diags);
-  if (!sm) {
-    state.SkipWithError("rules/tabletop_extended.mln did not load");
-    return;
-  }
-  MlnPriorOptions prior_options;
-  prior_options.evidence = command_line_evidence(s);
   std::vector<Pose> poses;
   for (const auto& o : s.objects) poses.push_back(o.pose_table);
   double log_prior = 0;
@@ -163,6 +84,64 @@ void BM_Prior30CommandLine(benchmark::State& state) {
     benchmark::DoNotOptimize(log_prior);
   }
   state.counters["log_prior"] = log_prior;
+}
+
+// Every object with a monocular-like covariance: 16 mm along a line of sight 40 degrees below
+// the horizontal, 3 mm across, and a tilt sigma of 0.03 rad.
+void monocular_uncertainty(const Scene& s, EvidenceOptions& options) {
+  const Eigen::Vector3d los = Eigen::Vector3d(0, std::cos(0.7), -std::sin(0.7)).normalized();
+  const Eigen::Matrix3d cov = 0.016 * 0.016 * los * los.transpose() +
+                              0.003 * 0.003 * (Eigen::Matrix3d::Identity() - los * los.transpose());
+  options.position_covariance.assign(s.objects.size(), cov);
+  options.tilt_sigma_rad.assign(s.objects.size(), 0.03);
+}
+
+void BM_ComputeEvidence30(benchmark::State& state) {
+  run_evidence30(state, thirty_object_scene(), EvidenceOptions{});
+}
+BENCHMARK(BM_ComputeEvidence30)->Unit(benchmark::kMicrosecond);
+
+// Evidence under pose uncertainty (issue #14): monocular_uncertainty, K = 2 / 1.
+void BM_ComputeEvidence30Uncertainty(benchmark::State& state) {
+  const Scene s = thirty_object_scene();
+  EvidenceOptions options;
+  options.uncertainty_k = 2;
+  options.intersect_uncertainty_k = 1;
+  monocular_uncertainty(s, options);
+  run_evidence30(state, s, options);
+}
+BENCHMARK(BM_ComputeEvidence30Uncertainty)->Unit(benchmark::kMicrosecond);
+
+// The MLN prior of the 30-object scene (issue #14 target: <= 20 ms), rules/tabletop.mln.
+void BM_Prior30(benchmark::State& state) {
+  run_prior30(state, thirty_object_scene(), "rules/tabletop.mln", MlnPriorOptions{});
+}
+BENCHMARK(BM_Prior30)->Unit(benchmark::kMillisecond);
+
+// The command line's evidence (issue #14, session 8): K = 2.5 / 2.5, footprints for higher
+// (1 cm), rest heights; monocular_uncertainty.
+EvidenceOptions command_line_evidence(const Scene& s) {
+  EvidenceOptions options;
+  options.uncertainty_k = 2.5;
+  options.intersect_uncertainty_k = 2.5;
+  options.higher_overlap_m = 0.01;
+  options.rest_heights = true;
+  monocular_uncertainty(s, options);
+  return options;
+}
+
+void BM_ComputeEvidence30CommandLine(benchmark::State& state) {
+  const Scene s = thirty_object_scene();
+  run_evidence30(state, s, command_line_evidence(s));
+}
+BENCHMARK(BM_ComputeEvidence30CommandLine)->Unit(benchmark::kMicrosecond);
+
+// BM_Prior30 with the command line's evidence and rules/tabletop_extended.mln.
+void BM_Prior30CommandLine(benchmark::State& state) {
+  const Scene s = thirty_object_scene();
+  MlnPriorOptions prior_options;
+  prior_options.evidence = command_line_evidence(s);
+  run_prior30(state, s, "rules/tabletop_extended.mln", prior_options);
 }
 BENCHMARK(BM_Prior30CommandLine)->Unit(benchmark::kMillisecond);
 
