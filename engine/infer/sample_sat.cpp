@@ -258,6 +258,9 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
   // many clauses (Smokes(x) with every Friends(x, y)) are left out of pair moves: their deltas
   // are expensive and the barriers pair moves cross are between atoms of small clauses; also a
   // property of the static structure (pairable_: one byte an atom).
+  // Below the bound each move is planned just before it is made, and nothing is prefetched.
+  const bool staged =
+      occ_.size() * sizeof(Occ) + cs_.size() * sizeof(cs_[0]) > p.plan_ahead_above_bytes;
   struct Planned {
     std::uint32_t r = 0, x = kNone, c = kNone, y = kNone;
     bool pair = false;
@@ -272,12 +275,13 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
     m.pair = pick.chance(p.pair_probability);
     m.bits = pick.next();
     m.x = m.c = m.y = kNone;
-    __builtin_prefetch(movable.data() + m.r);
+    if (staged) __builtin_prefetch(movable.data() + m.r);
   };
   const auto scaled = [](std::uint32_t bits, std::size_t size) {
     return static_cast<std::uint32_t>((static_cast<std::uint64_t>(bits) * size) >> 32);
   };
   const auto prefetch_index = [&](std::uint32_t atom) {
+    if (!staged) return;
     __builtin_prefetch(occ_begin_.data() + atom);
     __builtin_prefetch(pairable_.data() + atom);
     __builtin_prefetch(values_.data() + atom);
@@ -293,19 +297,19 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
         prefetch_index(m.x);
         break;
       case 1:  // its occurrences; whether it pairs
-        prefetch_occurrences(m.x);
+        if (staged) prefetch_occurrences(m.x);
         m.pair = m.pair && pairable_[m.x] != 0;
         break;
       case 2:  // its clause states; the pair's clause
-        prefetch_clauses(m.x);
+        if (staged) prefetch_clauses(m.x);
         if (m.pair) {
           auto oc = occ(m.x);
           m.c = oc[scaled(static_cast<std::uint32_t>(m.bits >> 32), oc.size())].clause;
-          net_->prefetch_clause(m.c);
+          if (staged) net_->prefetch_clause(m.c);
         }
         break;
       case 3:  // the pair clause's literals
-        if (m.c != kNone) __builtin_prefetch(net_->clause(m.c).data());
+        if (staged && m.c != kNone) __builtin_prefetch(net_->clause(m.c).data());
         break;
       case 4:  // the partner; where its occurrences are
         if (m.c != kNone) {
@@ -318,18 +322,16 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
         if (m.y != kNone) {
           if (m.y == m.x || pairable_[m.y] == 0) {
             m.y = kNone;
-          } else {
+          } else if (staged) {
             prefetch_occurrences(m.y);
           }
         }
         break;
       default:  // its clause states
-        if (m.y != kNone) prefetch_clauses(m.y);
+        if (staged && m.y != kNone) prefetch_clauses(m.y);
         break;
     }
   };
-  const bool staged =
-      occ_.size() * sizeof(Occ) + cs_.size() * sizeof(cs_[0]) > p.plan_ahead_above_bytes;
   for (std::uint32_t j = 0; staged && j < kAhead; ++j) {
     draw(ahead[j]);
     for (std::size_t s = 0; s < kStage.size(); ++s) {
