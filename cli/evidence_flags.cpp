@@ -187,6 +187,39 @@ void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
                  "the same K)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  // The command line's default is measured (docs/scene-eval.md, "Tolerances for a whole
+  // scene"); the library's default stays each test on its own.
+  o.prior.evidence.intersect_scope = scene::TestScope::Scene;
+  o.prior.evidence.tilt_scope = scene::TestScope::Scene;
+  o.prior.evidence.contact_scope = scene::TestScope::Scene;
+  cmd.add_option_function<std::string>(
+         "--intersect-scope",
+         [&o](const std::string& name) {
+           o.prior.evidence.intersect_scope = *scene::parse_test_scope(name);
+         },
+         "What the intersect K of two stable bodies holds to its rate of reading a resting box "
+         "as intersecting: pair (each pair) or scene (the whole scene: K raised with the number "
+         "of objects by Sidak's correction, 2.5 -> 3.53 at 30 objects)")
+      ->check(CLI::IsMember({"pair", "scene"}))
+      ->default_str(o.prior.evidence.intersect_scope == scene::TestScope::Scene ? "scene" : "pair");
+  cmd.add_option_function<std::string>(
+         "--contact-scope",
+         [&o](const std::string& name) {
+           o.prior.evidence.contact_scope = *scene::parse_test_scope(name);
+         },
+         "The same for the contact tolerance of two stable bodies (a resting box lifted off its "
+         "support reads as hovering): pair or scene")
+      ->check(CLI::IsMember({"pair", "scene"}))
+      ->default_str(o.prior.evidence.contact_scope == scene::TestScope::Scene ? "scene" : "pair");
+  cmd.add_option_function<std::string>(
+         "--tilt-scope",
+         [&o](const std::string& name) {
+           o.prior.evidence.tilt_scope = *scene::parse_test_scope(name);
+         },
+         "The same for the tilt test of stable (an upright box read as tilted): object (each "
+         "object) or scene")
+      ->check(CLI::IsMember({"object", "scene"}))
+      ->default_str(o.prior.evidence.tilt_scope == scene::TestScope::Scene ? "scene" : "object");
   cmd.add_option("--soft-evidence", o.soft.samples,
                  "Soft evidence: decide contact and intersection over this many pose draws from "
                  "each object's Laplace posterior around the best state (query marginals and "

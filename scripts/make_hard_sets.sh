@@ -7,7 +7,9 @@
 # 1001, kept for the final measurement only) and final/<kind> (seed 3001, first run in session 6
 # after held_out had been looked at: a clean held-out figure). tune/<kind> (seed 4001, added in
 # session 7) is a second set to tune on. COUNT scenes a set (default 20; 10 for the 15- and
-# 30-object sets). Existing sets are left as they are.
+# 30-object sets). fresh/<kind> (seed 9001, added in session 9, first run after every choice of
+# that session) has COUNT scenes of every kind, the 15- and 30-object ones too. Existing sets are
+# left as they are.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 ksmc=${KSMC:-$root/build/cli/ksmc}
@@ -37,19 +39,22 @@ declare -A kinds=(
                --hidden-under-stack --lean-probability 0.5 --aframe-probability 0.3
                --min-objects 28 --max-objects 30"
 )
-mkdir -p "$out/dev" "$out/held_out" "$out/final" "$out/tune"
+mkdir -p "$out/dev" "$out/held_out" "$out/final" "$out/tune" "$out/fresh"
 for kind in fig1 towers boards objects15 objects30; do
-  for part in dev held_out final tune; do
+  for part in dev held_out final tune fresh; do
     seed=1
     [ "$part" = held_out ] && seed=1001
     [ "$part" = final ] && seed=3001
     [ "$part" = tune ] && seed=4001
+    [ "$part" = fresh ] && seed=9001
     dir="$out/$part/$kind"
     if [ -d "$dir" ] && [ -n "$(ls -A "$dir")" ]; then
       echo "$dir: exists, kept"
       continue
     fi
     # shellcheck disable=SC2086
-    "$ksmc" scene synth --seed "$seed" -o "$dir" $cam ${kinds[$kind]}
+    flags=${kinds[$kind]}
+    [ "$part" = fresh ] && flags=${flags//--count $big/--count $count}
+    "$ksmc" scene synth --seed "$seed" -o "$dir" $cam $flags
   done
 done

@@ -118,14 +118,16 @@ void BM_Prior30(benchmark::State& state) {
 }
 BENCHMARK(BM_Prior30)->Unit(benchmark::kMillisecond);
 
-// The command line's evidence (issue #14, session 8): K = 2.5 / 2.5, footprints for higher
-// (1 cm), rest heights; monocular_uncertainty.
+// The command line's evidence (issue #14, sessions 8 and 9): K = 2.5 / 2.5, footprints for
+// higher (1 cm), rest heights, the scene scope of the intersect, contact and tilt tests;
+// monocular_uncertainty.
 EvidenceOptions command_line_evidence(const Scene& s) {
   EvidenceOptions options;
   options.uncertainty_k = 2.5;
   options.intersect_uncertainty_k = 2.5;
   options.higher_overlap_m = 0.01;
   options.rest_heights = true;
+  options.intersect_scope = options.contact_scope = options.tilt_scope = TestScope::Scene;
   monocular_uncertainty(s, options);
   return options;
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
+#include <boost/math/distributions/normal.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -118,6 +119,41 @@ std::string EvidenceOptions::validate() const {
   return {};
 }
 
+std::optional<TestScope> parse_test_scope(const std::string& name) {
+  if (name == "pair" || name == "object") return TestScope::Single;
+  if (name == "scene") return TestScope::Scene;
+  return std::nullopt;
+}
+
+const char* test_scope_name(TestScope s) { return s == TestScope::Scene ? "scene" : "single"; }
+
+double sidak_k(double k, std::size_t tests) {
+  if (tests <= 1 || !(k > 0)) return k;
+  // Per test alpha_m = 1 - (1 - alpha)^(1/m) with alpha = 1 - Phi(k), then K = Phi^-1(1 -
+  // alpha_m); Phi(-x) = erfc(x / sqrt 2) / 2 and the complement keep the tails exact.
+  const double alpha = 0.5 * std::erfc(k / std::numbers::sqrt2);
+  const double alpha_m = -std::expm1(std::log1p(-alpha) / static_cast<double>(tests));
+  return boost::math::quantile(boost::math::complement(boost::math::normal(), alpha_m));
+}
+
+double scene_intersect_k(const EvidenceOptions& options, std::size_t num_objects) {
+  const double k =
+      options.intersect_uncertainty_k < 0 ? options.uncertainty_k : options.intersect_uncertainty_k;
+  return options.intersect_scope == TestScope::Scene ? sidak_k(k, num_objects) : k;
+}
+
+double scene_contact_k(const EvidenceOptions& options, std::size_t num_objects) {
+  return options.contact_scope == TestScope::Scene ? sidak_k(options.uncertainty_k, num_objects)
+                                                   : options.uncertainty_k;
+}
+
+double scene_tilt_k(const EvidenceOptions& options, std::size_t num_objects) {
+  const double k = options.tilt_scope == TestScope::Scene
+                       ? sidak_k(options.uncertainty_k, num_objects)
+                       : options.uncertainty_k;
+  return tilt_test_k(k, options.tilt_dof);
+}
+
 double tilt_test_k(double k, int dof) {
   if (dof != 2 || !(k > 0)) return k;
   // The 2-D Gaussian's magnitude (Rayleigh) exceeds r sigmas with probability exp(-r^2 / 2);
@@ -139,8 +175,12 @@ const char* contact_kind_name(ContactKind k) {
   return "none";
 }
 
-PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& options, bool explain,
-                           const Eigen::Matrix3d* covariance_sum) {
+namespace {
+
+/// classify_pair with the intersect K given (scene_intersect_k).
+PairEvidence classify_pair_at(const Box& a, const Box& b, const EvidenceOptions& options,
+                              double k_contact, double k_depth, bool explain,
+                              const Eigen::Matrix3d* covariance_sum) {
   PairEvidence pe;
   const bool scaled = covariance_sum != nullptr && options.uncertainty_k > 0;
   // The largest contact tolerance over all directions, for the early rejections.
@@ -167,9 +207,7 @@ PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& op
   if (scaled) {
     // The tolerances along the separating axis (the direction the gap or the depth is measured).
     const double sigma = std::sqrt(std::max(0.0, sat.axis.dot(*covariance_sum * sat.axis)));
-    tol = std::max(options.contact_distance_m, options.uncertainty_k * sigma);
-    const double k_depth = options.intersect_uncertainty_k < 0 ? options.uncertainty_k
-                                                               : options.intersect_uncertainty_k;
+    tol = std::max(options.contact_distance_m, k_contact * sigma);
     depth_tol = std::max(options.intersect_depth_m, k_depth * sigma);
   }
   if (sat.separation > tol) {
@@ -218,6 +256,14 @@ PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& op
     pe.reason = fmt::format("contact ({}): touching, depth {} <= intersect depth {}",
                             contact_kind_name(pe.kind), mm(depth), mm(depth_tol));
   return pe;
+}
+
+}  // namespace
+
+PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& options, bool explain,
+                           const Eigen::Matrix3d* covariance_sum) {
+  return classify_pair_at(a, b, options, options.uncertainty_k, scene_intersect_k(options, 1),
+                          explain, covariance_sum);
 }
 
 double rest_extent(const Box& box) {
@@ -294,7 +340,7 @@ SceneEvidence compute_evidence(const Scene& scene, std::span<const Pose> object_
     return body == 0 ? Eigen::Matrix3d::Zero() : options.position_covariance[body - 1];
   };
   EvidenceOptions stable_options;  // is_stable reads only the vertical angle
-  const double tilt_k = tilt_test_k(options.uncertainty_k, options.tilt_dof);
+  const double tilt_k = scene_tilt_k(options, object_poses.size());
   for (std::size_t a = 0; a < n; ++a) {
     // The table is stable by definition (rule r9 requires it) and does not hover.
     stable_options.vertical_angle_rad = options.vertical_angle_rad;
@@ -302,11 +348,21 @@ SceneEvidence compute_evidence(const Scene& scene, std::span<const Pose> object_
       stable_options.vertical_angle_rad = std::clamp(
           tilt_k * options.tilt_sigma_rad[a - 1], options.vertical_angle_rad, std::numbers::pi / 4);
     ev.stable[a] = a == 0 || is_stable(bodies[a], stable_options) ? 1 : 0;
+  }
+  // The Scene scope's K covers the resting contacts (a stable box on a stable support); a pair
+  // with a tilted box keeps the K of a single test.
+  const double resting_contact_k = scene_contact_k(options, object_poses.size());
+  const double resting_intersect_k = scene_intersect_k(options, object_poses.size());
+  const double single_k = scene_intersect_k(options, 1);
+  for (std::size_t a = 0; a < n; ++a) {
     for (std::size_t b = a + 1; b < n; ++b) {
       Eigen::Matrix3d cov_sum;
       if (scaled) cov_sum = covariance(a) + covariance(b);
-      PairEvidence pe =
-          classify_pair(bodies[a], bodies[b], options, explain, scaled ? &cov_sum : nullptr);
+      const bool resting = ev.stable[a] != 0 && ev.stable[b] != 0;
+      const double contact_k = resting ? resting_contact_k : options.uncertainty_k;
+      const double intersect_k = resting ? resting_intersect_k : single_k;
+      PairEvidence pe = classify_pair_at(bodies[a], bodies[b], options, contact_k, intersect_k,
+                                         explain, scaled ? &cov_sum : nullptr);
       pe.a = static_cast<std::uint32_t>(a);
       pe.b = static_cast<std::uint32_t>(b);
       if (pe.contact) ev.contact[a * n + b] = ev.contact[b * n + a] = 1;

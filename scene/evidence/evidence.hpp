@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -24,6 +25,15 @@ enum class HigherRule : std::uint8_t {
   /// The centre of a lies above the centre of b, plus the margin (the literal reading).
   Centre,
 };
+
+/// What the K of a test under uncertainty bounds (EvidenceOptions::intersect_scope, tilt_scope).
+enum class TestScope : std::uint8_t {
+  Single,  ///< each test (a pair, an object): a true state fails it at its own rate 1 - Phi(K)
+  Scene,   ///< K raised with the number of objects, so that this is the rate of the whole scene
+};
+/// "pair" or "object" (Single), "scene".
+[[nodiscard]] std::optional<TestScope> parse_test_scope(const std::string& name);
+[[nodiscard]] const char* test_scope_name(TestScope s);
 
 struct EvidenceOptions {
   double contact_distance_m = 0.005;  ///< gap up to which two boxes touch (paper: 0.5 cm)
@@ -50,6 +60,25 @@ struct EvidenceOptions {
   /// A smaller one keeps the penetrations of false estimates (1-2.5 cm) visible while contact
   /// and stable follow the wider tolerance.
   double intersect_uncertainty_k = -1;
+  /// Under uncertainty (uncertainty_k > 0): what the intersect K holds to its one-sided rate
+  /// alpha = 1 - Phi(K) (the chance that a resting box's estimate, sunk into its support by its
+  /// pose error, reads as intersecting). Single (default): each pair. Scene: the whole scene of
+  /// m objects (each rests on something: m such tests), by Sidak's correction: the K of a pair is
+  /// Phi^-1((1 - alpha)^(1/m)) (sidak_k; 2.5 -> 3.02 at 5 objects, 3.34 at 15, 3.53 at 30), so
+  /// that a 30-object scene holds a false intersect no more often than a one-object one
+  /// (docs/scene-analysis.md, "Tolerances for a whole scene"). Only for a resting pair (two
+  /// stable bodies; the table is one): a tilted box (a false estimate, a leaning board) is no
+  /// resting contact, and its pairs keep the single test's K. compute_evidence applies it.
+  TestScope intersect_scope = TestScope::Single;
+  /// The same for the contact tolerance of a resting pair (a stable box lifted off its support
+  /// by its pose error past K sigma hovers): Single (default) uncertainty_k for every pair,
+  /// Scene sidak_k of it for two stable bodies (the table is one). Pairs with a tilted box keep
+  /// the single test's K under either scope, for contact and intersect alike.
+  TestScope contact_scope = TestScope::Single;
+  /// The same for the tilt test of stable(o) (an upright box read as tilted past the bound
+  /// loses its support edges): Single (default) each object at uncertainty_k, Scene the K of
+  /// every object raised by sidak_k before tilt_test_k.
+  TestScope tilt_scope = TestScope::Single;
   /// Support from rest heights (issue #14; off by default: the paper's evidence). A stable object
   /// rests on the highest of its supports (the stable bodies below it, in contact, that it is
   /// higher than), so its bottom is at that support's top, and a support's top is at the top of
@@ -97,9 +126,25 @@ struct PairEvidence {
 /// one box inside the other -> intersect (contained); penetration depth (exact, from the 15 SAT
 /// axes) > intersect_depth_m -> intersect; else contact (touching faces have depth 0).
 /// `covariance_sum`: the sum of both boxes' position covariances for uncertainty-scaled
-/// tolerances (EvidenceOptions::uncertainty_k); nullptr or k = 0: the fixed tolerances.
+/// tolerances (EvidenceOptions::uncertainty_k); nullptr or k = 0: the fixed tolerances. The
+/// intersect K is the pair's (scene_intersect_k of one object): compute_evidence applies the
+/// Scene scope.
 PairEvidence classify_pair(const Box& a, const Box& b, const EvidenceOptions& options,
                            bool explain = true, const Eigen::Matrix3d* covariance_sum = nullptr);
+
+/// Sidak's correction of a one-sided K sigma test for `tests` independent tests: the K at which
+/// all of them pass with the probability one test passes at k, Phi^-1(Phi(k)^(1/tests)). k for
+/// tests <= 1 or k <= 0.
+[[nodiscard]] double sidak_k(double k, std::size_t tests);
+/// The intersect K of a pair in a scene of `num_objects` objects: intersect_uncertainty_k (or
+/// uncertainty_k when negative), through sidak_k for Scene scope.
+[[nodiscard]] double scene_intersect_k(const EvidenceOptions& options, std::size_t num_objects);
+/// The contact K of a resting pair (two stable bodies) in a scene of `num_objects` objects:
+/// uncertainty_k, through sidak_k for Scene scope.
+[[nodiscard]] double scene_contact_k(const EvidenceOptions& options, std::size_t num_objects);
+/// The tilt K of an object in a scene of `num_objects` objects: tilt_test_k of uncertainty_k
+/// (through sidak_k first for Scene scope) and tilt_dof.
+[[nodiscard]] double scene_tilt_k(const EvidenceOptions& options, std::size_t num_objects);
 
 /// The K of a tilt test with `dof` degrees of freedom at the coverage of a 1-D K sigma interval
 /// (EvidenceOptions::tilt_dof): k for dof 1, sqrt(-2 ln erfc(k / sqrt 2)) for dof 2.

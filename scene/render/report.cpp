@@ -92,7 +92,7 @@ const char* edge_kind(SceneGraphEdge::Kind k) {
 }
 
 // The evidence options of an analysis (the tolerances its scene graphs were computed with).
-json evidence_options_json(const EvidenceOptions& e) {
+json evidence_options_json(const EvidenceOptions& e, std::size_t num_objects) {
   return {{"contact_distance_m", e.contact_distance_m},
           {"intersect_depth_m", e.intersect_depth_m},
           {"vertical_angle_rad", e.vertical_angle_rad},
@@ -102,6 +102,12 @@ json evidence_options_json(const EvidenceOptions& e) {
           {"uncertainty_k", e.uncertainty_k},
           {"intersect_uncertainty_k",
            e.intersect_uncertainty_k < 0 ? e.uncertainty_k : e.intersect_uncertainty_k},
+          {"intersect_scope", test_scope_name(e.intersect_scope)},
+          {"intersect_k_of_scene", scene_intersect_k(e, num_objects)},
+          {"contact_scope", test_scope_name(e.contact_scope)},
+          {"contact_k_of_scene", scene_contact_k(e, num_objects)},
+          {"tilt_scope", test_scope_name(e.tilt_scope)},
+          {"tilt_k_of_scene", scene_tilt_k(e, num_objects)},
           {"tilt_dof", e.tilt_dof},
           {"rest_heights", e.rest_heights}};
 }
@@ -175,7 +181,7 @@ std::string analysis_report_json(const Scene& scene, const SceneAnalysis& a,
         {"candidate_weights", d.posterior_weights ? "posterior" : "likelihood"},
         {"prior_exact_atoms", options.prior.exact.max_component_atoms},
         {"prior_elimination_entries", options.prior.max_elimination_entries},
-        {"evidence", evidence_options_json(options.prior.evidence)},
+        {"evidence", evidence_options_json(options.prior.evidence, scene.objects.size())},
         {"soft_evidence",
          {{"samples", options.soft.samples},
           {"weights", soft_weights_name(options.soft.weights)},

@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 
+#include "scene/evidence/evidence.hpp"
 #include "scene/model/io.hpp"
 #include "scene/render/report.hpp"
 #include "tests/scene/synthetic_scene.hpp"
@@ -151,6 +152,9 @@ TEST(Analyze, ReportJson) {
   // Options without an effect on this chain (no snap moves, fixed tolerances), to see them echoed.
   o.ddmcmc.snap_sigma_m = 0.002;
   o.prior.evidence.tilt_dof = 2;
+  o.prior.evidence.intersect_uncertainty_k = 2.0;  // read only under uncertainty (k > 0)
+  o.prior.evidence.intersect_scope = TestScope::Scene;
+  o.prior.evidence.contact_scope = TestScope::Scene;
   o.likelihood.pose_prior_depth_dof = 3;
   const SceneAnalysis a = analyze_scene(f.scene, f.model, o);
   const auto j = nlohmann::json::parse(analysis_report_json(f.scene, a, o, "rules.mln"));
@@ -164,6 +168,12 @@ TEST(Analyze, ReportJson) {
   EXPECT_EQ(opt["candidate_weights"], "likelihood");
   EXPECT_EQ(opt["evidence"]["tilt_dof"], 2);
   EXPECT_EQ(opt["evidence"]["rest_heights"], false);
+  EXPECT_EQ(opt["evidence"]["intersect_scope"], "scene");
+  EXPECT_EQ(opt["evidence"]["contact_scope"], "scene");
+  EXPECT_EQ(opt["evidence"]["tilt_scope"], "single");
+  // The K each test uses in this 6-object scene: Sidak's for the scene scopes.
+  EXPECT_DOUBLE_EQ(opt["evidence"]["intersect_k_of_scene"].get<double>(), sidak_k(2.0, 6));
+  EXPECT_DOUBLE_EQ(opt["evidence"]["contact_k_of_scene"].get<double>(), 0.0);
   EXPECT_EQ(opt["evidence"]["uncertainty_k"], 0.0);
   EXPECT_EQ(opt["evidence"]["higher_overlap_m"], -1.0);
   EXPECT_EQ(opt["soft_evidence"]["samples"], 0);
