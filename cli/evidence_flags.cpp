@@ -105,6 +105,15 @@ void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
                  "Stop the chain when the best state has not improved in this many sweeps (0: "
                  "off)")
       ->capture_default_str();
+  // The command line's default is measured (docs/scene-eval.md, "Polishing the best state");
+  // the library's stays off.
+  o.ddmcmc.polish_rounds = 2;
+  cmd.add_option("--polish-rounds", o.ddmcmc.polish_rounds,
+                 "Rounds of a greedy polish of the best state after the chain: each object moved "
+                 "towards its data-driven fit or turned upright when that raises the posterior "
+                 "(0: off)")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
   cmd.add_option("--snap-rate", o.ddmcmc.snap_rate,
                  "Probability that a per-object move is a ray snap: the object slid along its "
                  "line of sight onto the first support surface, accepted by Metropolis-Hastings "

@@ -150,6 +150,64 @@ DdmcmcState make_state(std::vector<Pose> poses, double log_likelihood, PriorEval
   return s;
 }
 
+/// Pose `a` moved the fraction f of the way to `b` (position linearly, rotation by slerp).
+Pose towards(const Pose& a, const Pose& b, double f) {
+  Pose out = Pose::Identity();
+  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
+  out.linear() = qa.slerp(f, qb).toRotationMatrix();
+  out.translation() = a.translation() + f * (b.translation() - a.translation());
+  return out;
+}
+
+/// DdmcmcOptions::polish_rounds on result.best.
+void polish_best(const Scene& scene, const Likelihood& likelihood, ScenePrior& prior,
+                 std::span<const std::optional<Pose>> fits, const DdmcmcOptions& options,
+                 DdmcmcResult& result) {
+  DdmcmcState& best = result.best;
+  if (best.log_prior == -kInf) return;
+  const std::size_t n_obj = scene.objects.size();
+  std::vector<double> object_ll(n_obj);
+  for (std::size_t i = 0; i < n_obj; ++i)
+    object_ll[i] = likelihood.object_log_likelihood(i, best.poses[i]);
+  auto stop = [&] {
+    return (options.cancel != nullptr && options.cancel->load()) ||
+           Clock::now() >= options.deadline;
+  };
+  for (std::uint32_t round = 0; round < options.polish_rounds; ++round) {
+    bool changed = false;
+    for (std::size_t i = 0; i < n_obj && !stop(); ++i) {
+      if (!fits[i]) continue;
+      const Pose base = best.poses[i];
+      std::vector<Pose> candidates{upright(base)};
+      for (double f : {1.0, 0.5, 0.25}) {
+        candidates.push_back(towards(base, *fits[i], f));
+        candidates.push_back(upright(candidates.back()));
+      }
+      std::optional<DdmcmcState> winner;
+      double winner_ll = 0;
+      for (const Pose& c : candidates) {
+        const double ll = likelihood.object_log_likelihood(i, c);
+        if (ll == -kInf) continue;
+        std::vector<Pose> poses = best.poses;
+        poses[i] = c;
+        PriorEvaluation pe = prior.evaluate(poses);
+        const double total = best.log_likelihood - object_ll[i] + ll;
+        const double bar = winner ? winner->log_posterior() : best.log_posterior();
+        if (total + pe.log_prior > bar + 1e-9) {
+          winner = make_state(std::move(poses), total, std::move(pe));
+          winner_ll = ll;
+        }
+      }
+      if (!winner) continue;
+      best = std::move(*winner);
+      object_ll[i] = winner_ll;
+      ++result.polish_moves;
+      changed = true;
+    }
+    if (!changed || stop()) break;
+  }
+}
+
 }  // namespace
 
 std::string DdmcmcOptions::validate() const {
@@ -448,6 +506,11 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
     result.steps.push_back(step);
   }
   result.last = current;
+  if (options.polish_rounds > 0 && !result.cancelled) {
+    const auto t0 = Clock::now();
+    polish_best(scene, likelihood, prior, pnp, options, result);
+    result.seconds_prior += seconds_since(t0);
+  }
   result.seconds = seconds_since(t_start);
   return result;
 }

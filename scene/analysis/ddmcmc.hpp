@@ -102,6 +102,17 @@ struct DdmcmcOptions {
   /// 20) but not with the uncertainty-scaled ones, and it evaluates the prior of every candidate
   /// (about 10x the time at 30 objects).
   bool posterior_weights = false;
+  /// Rounds of a greedy polish of the best state after the chain: each object with a data-driven
+  /// fit in turn is offered its pose moved towards the fit (all, half and a quarter of the way:
+  /// the position linearly, the rotation by slerp) and each of those and its own pose turned
+  /// upright; the one of highest posterior replaces the object's pose when it raises the
+  /// posterior. A round that changes nothing ends it. The chain's best joint state holds each
+  /// object where it happened to be when the joint maximum was reached (a draw about its
+  /// conditional mode, not the mode); the polish moves each towards the mode while the scene
+  /// graph it implies keeps or raises the prior (docs/scene-analysis.md, "Polishing the best
+  /// state"). Deterministic; bounded by `deadline` and `cancel` like the chain. 0 (the library's
+  /// default): off.
+  std::uint32_t polish_rounds = 0;
   /// Tolerances for the knowledge-driven candidates; analyze_scene copies the prior's.
   EvidenceOptions evidence;
   /// When set and true, the chain stops before its next iteration (Ctrl-C); may be null.
@@ -154,10 +165,11 @@ struct DdmcmcResult {
   bool stopped_early = false;
   /// The convergence stop (stall_sweeps) ended the chain before planned_iterations.
   bool converged = false;
-  bool cancelled = false;         ///< stopped by `cancel` (else by the deadline)
-  double seconds = 0;             ///< whole chain
-  double seconds_likelihood = 0;  ///< candidates and their weights
-  double seconds_prior = 0;       ///< evidence and prior of the proposals
+  bool cancelled = false;          ///< stopped by `cancel` (else by the deadline)
+  std::uint32_t polish_moves = 0;  ///< object poses the polish changed (polish_rounds)
+  double seconds = 0;              ///< whole chain
+  double seconds_likelihood = 0;   ///< candidates and their weights
+  double seconds_prior = 0;        ///< evidence and prior of the proposals
 };
 
 /// log of the MH ratio with the paper's Q terms. `log_w_candidates` are the log weights of all

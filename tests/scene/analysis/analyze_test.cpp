@@ -166,6 +166,8 @@ TEST(Analyze, ReportJson) {
   EXPECT_EQ(opt["min_sweeps"], 0);
   EXPECT_EQ(opt["likelihood"], "gaussian");
   EXPECT_EQ(opt["candidate_weights"], "likelihood");
+  EXPECT_EQ(opt["polish_rounds"], 0);
+  EXPECT_EQ(j["polish_moves"], 0);
   EXPECT_EQ(opt["evidence"]["tilt_dof"], 2);
   EXPECT_EQ(opt["evidence"]["rest_heights"], false);
   EXPECT_EQ(opt["evidence"]["intersect_scope"], "scene");

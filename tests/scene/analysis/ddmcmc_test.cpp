@@ -174,6 +174,38 @@ TEST(Ddmcmc, ReproducibleForASeed) {
   }
 }
 
+// The polish of the best state (polish_rounds): after a short chain whose best state is far from
+// the data-driven fits, it raises the posterior, keeps the chain itself as it was, and is
+// deterministic; its states are consistent (likelihood and prior of their poses).
+TEST(Ddmcmc, ThePolishRaisesTheBestStatesPosterior) {
+  Scene s = testing::fig1_like_scene(15);
+  testing::perturb_poses(s, 0.03, 0.004, 2);
+  const Likelihood lik(s);
+  auto run = [&](std::uint32_t rounds) {
+    FakePrior prior(s, 2.0);
+    DdmcmcOptions opt;
+    opt.iterations = 2;
+    opt.min_sweeps = 0;
+    opt.polish_rounds = rounds;
+    return run_ddmcmc(s, lik, prior, opt);
+  };
+  const DdmcmcResult plain = run(0), polished = run(2), again = run(2);
+  EXPECT_EQ(plain.polish_moves, 0u);
+  EXPECT_GT(polished.polish_moves, 0u);
+  EXPECT_GT(polished.best.log_posterior(), plain.best.log_posterior() + 1.0);
+  // The chain is the same; only the best state moved.
+  ASSERT_EQ(plain.steps.size(), polished.steps.size());
+  for (std::size_t t = 0; t < plain.steps.size(); ++t)
+    EXPECT_EQ(plain.steps[t].log_likelihood, polished.steps[t].log_likelihood);
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    EXPECT_TRUE(plain.last.poses[i].isApprox(polished.last.poses[i], 0.0));
+    EXPECT_TRUE(polished.best.poses[i].isApprox(again.best.poses[i], 0.0));
+  }
+  EXPECT_NEAR(polished.best.log_likelihood, lik.log_likelihood(polished.best.poses), 1e-6);
+  FakePrior check(s, 2.0);
+  EXPECT_EQ(polished.best.log_prior, check.evaluate(polished.best.poses).log_prior);
+}
+
 // Loop control (issue #14): per-object chains run at least min_sweeps sweeps; the convergence
 // stop ends a chain whose best state stays put, at the end of a sweep.
 TEST(Ddmcmc, SweepsScaleWithTheObjectsAndTheChainStopsWhenConverged) {
