@@ -78,13 +78,16 @@ std::string chain_summary(const scene::Scene& sc, const scene::SceneAnalysis& a,
   out += fmt::format("  log likelihood {} -> {}, log prior {} -> {}",
                      value(c.initial.log_likelihood), value(c.best.log_likelihood),
                      value(c.initial.log_prior), value(c.best.log_prior));
+  out += c.best_iteration < 0 ? std::string(" (the measured poses are best)\n")
+                              : fmt::format(" (best at iteration {})\n", c.best_iteration);
   if (c.converged)
     out += fmt::format(
         "  converged: stopped after {} of {} iterations, the best state unchanged "
         "for {} sweeps\n",
         c.steps.size(), c.planned_iterations, o.ddmcmc.stall_sweeps);
-  out += c.best_iteration < 0 ? std::string(" (the measured poses are best)\n")
-                              : fmt::format(" (best at iteration {})\n", c.best_iteration);
+  if (c.polish_moves > 0)
+    out += fmt::format("  polish: {} object moves raised the best state's posterior\n",
+                       c.polish_moves);
   if (o.likelihood.model == scene::LikelihoodModel::Robust)
     out += fmt::format("  likelihood robust (Gaussian-uniform mixture, outlier fraction {:g})\n",
                        o.likelihood.outlier_fraction);
