@@ -14,6 +14,15 @@ const char* higher_rule_name(scene::HigherRule r) {
   return r == scene::HigherRule::Centre ? "centre" : "centre-above-top";
 }
 
+/// A --*-scope flag: `single` (the name of TestScope::Single for this test) or "scene".
+void add_scope_option(CLI::App& cmd, const std::string& flag, const std::string& single,
+                      scene::TestScope& scope, const std::string& help) {
+  cmd.add_option_function<std::string>(
+         flag, [&scope](const std::string& name) { scope = *scene::parse_test_scope(name); }, help)
+      ->check(CLI::IsMember({single, std::string("scene")}))
+      ->default_str(scope == scene::TestScope::Scene ? "scene" : single);
+}
+
 }  // namespace
 
 void add_evidence_flags(CLI::App& cmd, scene::EvidenceOptions& options) {
@@ -201,34 +210,17 @@ void add_analysis_flags(CLI::App& cmd, scene::AnalyzeOptions& o) {
   o.prior.evidence.intersect_scope = scene::TestScope::Scene;
   o.prior.evidence.tilt_scope = scene::TestScope::Scene;
   o.prior.evidence.contact_scope = scene::TestScope::Scene;
-  cmd.add_option_function<std::string>(
-         "--intersect-scope",
-         [&o](const std::string& name) {
-           o.prior.evidence.intersect_scope = *scene::parse_test_scope(name);
-         },
-         "What the intersect K of two stable bodies holds to its rate of reading a resting box "
-         "as intersecting: pair (each pair) or scene (the whole scene: K raised with the number "
-         "of objects by Sidak's correction, 2.5 -> 3.53 at 30 objects)")
-      ->check(CLI::IsMember({"pair", "scene"}))
-      ->default_str(o.prior.evidence.intersect_scope == scene::TestScope::Scene ? "scene" : "pair");
-  cmd.add_option_function<std::string>(
-         "--contact-scope",
-         [&o](const std::string& name) {
-           o.prior.evidence.contact_scope = *scene::parse_test_scope(name);
-         },
-         "The same for the contact tolerance of two stable bodies (a resting box lifted off its "
-         "support reads as hovering): pair or scene")
-      ->check(CLI::IsMember({"pair", "scene"}))
-      ->default_str(o.prior.evidence.contact_scope == scene::TestScope::Scene ? "scene" : "pair");
-  cmd.add_option_function<std::string>(
-         "--tilt-scope",
-         [&o](const std::string& name) {
-           o.prior.evidence.tilt_scope = *scene::parse_test_scope(name);
-         },
-         "The same for the tilt test of stable (an upright box read as tilted): object (each "
-         "object) or scene")
-      ->check(CLI::IsMember({"object", "scene"}))
-      ->default_str(o.prior.evidence.tilt_scope == scene::TestScope::Scene ? "scene" : "object");
+  add_scope_option(cmd, "--intersect-scope", "pair", o.prior.evidence.intersect_scope,
+                   "What the intersect K of two stable bodies holds to its rate of reading a "
+                   "resting box as intersecting: pair (each pair) or scene (the whole scene: K "
+                   "raised with the number of objects by Sidak's correction, 2.5 -> 3.53 at 30 "
+                   "objects)");
+  add_scope_option(cmd, "--contact-scope", "pair", o.prior.evidence.contact_scope,
+                   "The same for the contact tolerance of two stable bodies (a resting box "
+                   "lifted off its support reads as hovering): pair or scene");
+  add_scope_option(cmd, "--tilt-scope", "object", o.prior.evidence.tilt_scope,
+                   "The same for the tilt test of stable (an upright box read as tilted): object "
+                   "(each object) or scene");
   cmd.add_option("--soft-evidence", o.soft.samples,
                  "Soft evidence: decide contact and intersection over this many pose draws from "
                  "each object's Laplace posterior around the best state (query marginals and "
