@@ -1,6 +1,8 @@
 #include "engine/infer/sample_sat.hpp"
 
+#include <algorithm>
 #include <array>
+#include <stdexcept>
 
 namespace ksmc::engine::infer_detail {
 
@@ -10,24 +12,47 @@ SatState::SatState(const GroundNetwork& net)
       cs_(net.num_clauses(), 0),
       unsat_pos_(net.num_clauses(), kNone),
       block_true_(net.num_blocks(), kNone) {
-  // Occurrences, one entry per (atom, clause).
-  std::vector<std::vector<Occ>> per_atom(net.num_atoms());
+  // Occurrences, one entry per (atom, clause): counted, then filled in clause order.
+  const std::size_t n_atoms = net.num_atoms();
+  occ_begin_.assign(n_atoms + 1, 0);
+  std::vector<std::uint32_t> last(n_atoms, kNone);  // the last clause counted for each atom
   for (std::size_t c = 0; c < net.num_clauses(); ++c) {
     for (Literal l : net.clause(c)) {
-      auto& list = per_atom[index(l.atom())];
-      if (list.empty() || list.back().clause != c)
-        list.push_back({static_cast<std::uint32_t>(c), 0, 0});
-      if (l.negated()) {
-        ++list.back().nneg;
-      } else {
-        ++list.back().npos;
-      }
+      const std::uint32_t a = index(l.atom());
+      if (last[a] == c) continue;
+      last[a] = static_cast<std::uint32_t>(c);
+      ++occ_begin_[a + 1];
     }
   }
-  occ_begin_.assign(net.num_atoms() + 1, 0);
-  for (std::size_t a = 0; a < net.num_atoms(); ++a) {
-    occ_begin_[a + 1] = occ_begin_[a] + static_cast<std::uint32_t>(per_atom[a].size());
-    occ_.insert(occ_.end(), per_atom[a].begin(), per_atom[a].end());
+  for (std::size_t a = 0; a < n_atoms; ++a) occ_begin_[a + 1] += occ_begin_[a];
+  occ_.assign(occ_begin_.back(), 0);
+  std::vector<std::uint32_t> fill(occ_begin_.begin(), occ_begin_.end() - 1);
+  std::fill(last.begin(), last.end(), kNone);
+  constexpr std::size_t kCompactClauses = std::size_t{1} << 29;
+  for (std::size_t c = 0; c < net.num_clauses(); ++c) {
+    auto lits = net.clause(c);
+    for (std::size_t i = 0; i < lits.size(); ++i) {
+      const std::uint32_t a = index(lits[i].atom());
+      if (last[a] == c) continue;
+      last[a] = static_cast<std::uint32_t>(c);
+      // The change of the count when the atom becomes true, over all its literals here.
+      std::int32_t change = 0;
+      for (std::size_t j = i; j < lits.size(); ++j) {
+        if (index(lits[j].atom()) == a) change += lits[j].negated() ? -1 : 1;
+      }
+      std::uint32_t e = 0;
+      if (c < kCompactClauses && change >= -kChangeBias && change <= kChangeBias) {
+        e = (static_cast<std::uint32_t>(c) << 3) | static_cast<std::uint32_t>(change + kChangeBias);
+      } else {
+        if (wide_.size() >= kCompactClauses) {
+          throw std::length_error(
+              "SampleSAT: more than 2^29 occurrences of atoms repeated in clauses");
+        }
+        e = (static_cast<std::uint32_t>(wide_.size()) << 3) | kWide;
+        wide_.push_back({static_cast<std::uint32_t>(c), change});
+      }
+      occ_[fill[a]++] = e;
+    }
   }
   pairable_.assign(net.num_atoms(), 0);
   for (std::size_t a = 0; a < net.num_atoms(); ++a) {
@@ -85,15 +110,17 @@ void SatState::activate_feature(std::uint32_t f) {
   activate_clauses(feat.clause_begin, feat.clause_end);
 }
 
-void SatState::flip(std::uint32_t atom) {
+template <bool kWideToo>
+void SatState::flip_as(std::uint32_t atom) {
   const bool now = values_[atom] == 0;
   values_[atom] = now ? 1 : 0;
-  for (const Occ& o : occ(atom)) {
+  for (std::uint32_t e : occ(atom)) {
+    const Occurrence o = decode<kWideToo>(e);
     const std::uint32_t c = o.clause;
     // Literals of the atom that were true become false and the others true (the active bit is
     // above the count, which never goes below 0).
     const std::uint32_t w = cs_[c];
-    const std::uint32_t nw = w + (now ? o.npos : o.nneg) - (now ? o.nneg : o.npos);
+    const std::uint32_t nw = w + change(o, now);
     cs_[c] = nw;
     const std::uint32_t before = w & ~kActive, after = nw & ~kActive;
     if ((w & kActive) == 0 || (before == 0) == (after == 0)) continue;
@@ -125,14 +152,16 @@ void SatState::apply(const Move& m) {
   if (m.second != kNone) flip(m.second);
 }
 
-int SatState::delta_single(std::uint32_t atom) const {
+template <bool kWideToo>
+int SatState::delta_single_as(std::uint32_t atom) const {
   const bool now = values_[atom] == 0;
   int d = 0;
-  for (const Occ& o : occ(atom)) {
+  for (std::uint32_t e : occ(atom)) {
+    const Occurrence o = decode<kWideToo>(e);
     const std::uint32_t w = cs_[o.clause];
     if ((w & kActive) == 0) continue;
     const std::uint32_t before = w & ~kActive;
-    const std::uint32_t after = before + (now ? o.npos : o.nneg) - (now ? o.nneg : o.npos);
+    const std::uint32_t after = before + change(o, now);
     d += (before > 0 ? 0 : 1) - (after > 0 ? 0 : 1);
   }
   return -d;
@@ -260,7 +289,7 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
   // property of the static structure (pairable_: one byte an atom).
   // Below the bound each move is planned just before it is made, and nothing is prefetched.
   const bool staged =
-      occ_.size() * sizeof(Occ) + cs_.size() * sizeof(cs_[0]) > p.plan_ahead_above_bytes;
+      occ_.size() * sizeof(occ_[0]) + cs_.size() * sizeof(cs_[0]) > p.plan_ahead_above_bytes;
   struct Planned {
     std::uint32_t r = 0, x = kNone, c = kNone, y = kNone;
     bool pair = false;
@@ -304,7 +333,7 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
         if (staged) prefetch_clauses(m.x);
         if (m.pair) {
           auto oc = occ(m.x);
-          m.c = oc[scaled(static_cast<std::uint32_t>(m.bits >> 32), oc.size())].clause;
+          m.c = decode(oc[scaled(static_cast<std::uint32_t>(m.bits >> 32), oc.size())]).clause;
           if (staged) net_->prefetch_clause(m.c);
         }
         break;
@@ -441,5 +470,10 @@ void SatState::randomize(Rng& rng, std::span<const std::uint32_t> atoms,
   }
   assign(v);
 }
+
+template void SatState::flip_as<false>(std::uint32_t);
+template void SatState::flip_as<true>(std::uint32_t);
+template int SatState::delta_single_as<false>(std::uint32_t) const;
+template int SatState::delta_single_as<true>(std::uint32_t) const;
 
 }  // namespace ksmc::engine::infer_detail

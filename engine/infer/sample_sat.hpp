@@ -109,14 +109,23 @@ class SatState {
   /// in step.
   void single_clause_delta(std::uint32_t atom, std::span<const double> occurrence_weight,
                            double& dscore, std::int64_t& dhard) const {
+    if (wide_.empty()) {
+      single_clause_delta_as<false>(atom, occurrence_weight, dscore, dhard);
+    } else {
+      single_clause_delta_as<true>(atom, occurrence_weight, dscore, dhard);
+    }
+  }
+  template <bool kWideToo>
+  void single_clause_delta_as(std::uint32_t atom, std::span<const double> occurrence_weight,
+                              double& dscore, std::int64_t& dhard) const {
     const bool now = values_[atom] == 0;
     dscore = 0;
     dhard = 0;
     const std::uint32_t first = occ_begin_[atom];
     for (std::uint32_t k = first; k < occ_begin_[atom + 1]; ++k) {
-      const Occ& o = occ_[k];
+      const Occurrence o = decode<kWideToo>(occ_[k]);
       const std::uint32_t before = cs_[o.clause] & ~kActive;
-      const std::uint32_t after = before + (now ? o.npos : o.nneg) - (now ? o.nneg : o.npos);
+      const std::uint32_t after = before + change(o, now);
       if ((before > 0) == (after > 0)) continue;
       const double w = occurrence_weight[k];
       const bool will = after > 0;
@@ -131,7 +140,7 @@ class SatState {
   /// per_clause[c] for the clause c of the k-th (atom, clause) occurrence.
   [[nodiscard]] std::vector<double> per_occurrence(std::span<const double> per_clause) const {
     std::vector<double> out(occ_.size());
-    for (std::size_t k = 0; k < occ_.size(); ++k) out[k] = per_clause[occ_[k].clause];
+    for (std::size_t k = 0; k < occ_.size(); ++k) out[k] = per_clause[decode(occ_[k]).clause];
     return out;
   }
   /// Asks the cache for the occurrence list of `atom`, every cache line of it (a hint; changes
@@ -146,12 +155,12 @@ class SatState {
   /// Asks the cache for the states of `atom`'s clauses (a hint; changes nothing). Reads the
   /// occurrence list, so best some steps after prefetch_occurrences.
   void prefetch_clauses(std::uint32_t atom) const {
-    for (const Occ& o : occ(atom)) __builtin_prefetch(cs_.data() + o.clause);
+    for (std::uint32_t e : occ(atom)) __builtin_prefetch(cs_.data() + decode(e).clause);
   }
   /// True when every clause `atom` occurs in has `single[clause] != 0`.
   [[nodiscard]] bool only_in(std::uint32_t atom, std::span<const std::uint8_t> single) const {
-    for (const Occ& o : occ(atom)) {
-      if (single[o.clause] == 0) return false;
+    for (std::uint32_t e : occ(atom)) {
+      if (single[decode(e).clause] == 0) return false;
     }
     return true;
   }
@@ -186,9 +195,21 @@ class SatState {
   void sample(Rng& rng, const SampleSatParams& params, std::span<const std::uint32_t> movable);
 
  private:
-  void flip(std::uint32_t atom);
+  void flip(std::uint32_t atom) {
+    if (wide_.empty()) {
+      flip_as<false>(atom);
+    } else {
+      flip_as<true>(atom);
+    }
+  }
+  template <bool kWideToo>
+  void flip_as(std::uint32_t atom);
   void apply(const Move& m);
-  [[nodiscard]] int delta_single(std::uint32_t atom) const;
+  [[nodiscard]] int delta_single(std::uint32_t atom) const {
+    return wide_.empty() ? delta_single_as<false>(atom) : delta_single_as<true>(atom);
+  }
+  template <bool kWideToo>
+  [[nodiscard]] int delta_single_as(std::uint32_t atom) const;
   int delta(const Move& m);
   Move make_literal_true(Literal l, Rng& rng) const;
   Move random_move(std::uint32_t atom, Rng& rng) const;
@@ -198,13 +219,40 @@ class SatState {
   template <typename Table>
   void group_move(std::span<const std::uint32_t> group, Rng& rng, const Table& accept);
 
-  // Per atom, the clauses it occurs in, each once, with how many positive and negative
-  // literals of the atom the clause has (a grounding may repeat an atom: p(x,y) v p(y,x) at x=y).
-  struct Occ {
+  // Per atom, the clauses it occurs in, each once, as one 4-byte word (issue 18: a move reads
+  // the occurrences of its atoms; 8-byte entries made the lists of 8,000 people outgrow the
+  // second-level cache): the clause index shifted left by 3 and, in the low 3 bits, 3 plus the
+  // change of the clause's true-literal count when the atom becomes true (its positive literals
+  // minus its negative ones in the clause: +1 or -1, unless a grounding repeats the atom, as
+  // p(x,y) v p(y,x) at x = y does). Any other occurrence (a change beyond +-3, a clause index of
+  // 2^29 or more) is kWide with the index of a Wide entry. Without wide entries (every network
+  // seen so far) the hot loops decode without a branch: flip, delta_single and
+  // single_clause_delta take the path for the network (kWideToo).
+  static constexpr std::uint32_t kWide = 7;
+  static constexpr std::int32_t kChangeBias = 3;
+  struct Wide {
     std::uint32_t clause;
-    std::uint16_t npos, nneg;
+    std::int32_t change;
   };
-  [[nodiscard]] std::span<const Occ> occ(std::uint32_t atom) const {
+  struct Occurrence {
+    std::uint32_t clause;
+    std::int32_t change;  ///< of the clause's true-literal count when the atom becomes true
+  };
+  template <bool kWideToo = true>
+  [[nodiscard]] Occurrence decode(std::uint32_t e) const {
+    if constexpr (kWideToo) {
+      if ((e & 7u) == kWide) [[unlikely]] {
+        const Wide& w = wide_[e >> 3];
+        return {w.clause, w.change};
+      }
+    }
+    return {e >> 3, static_cast<std::int32_t>(e & 7u) - kChangeBias};
+  }
+  /// What flipping the atom to true (`now`) or false adds to the clause's count (mod 2^32).
+  [[nodiscard]] static std::uint32_t change(const Occurrence& o, bool now) {
+    return static_cast<std::uint32_t>(now ? o.change : -o.change);
+  }
+  [[nodiscard]] std::span<const std::uint32_t> occ(std::uint32_t atom) const {
     return {occ_.data() + occ_begin_[atom], occ_.data() + occ_begin_[atom + 1]};
   }
 
@@ -215,7 +263,8 @@ class SatState {
   /// clauses), a property of the static structure.
   std::vector<std::uint8_t> pairable_;
   std::vector<std::uint32_t> occ_begin_;
-  std::vector<Occ> occ_;
+  std::vector<std::uint32_t> occ_;
+  std::vector<Wide> wide_;
   std::vector<std::uint8_t> values_;
   // Per clause: the number of true literals, with kActive set while the clause is enforced (one
   // word per clause: the hot loops read both together).

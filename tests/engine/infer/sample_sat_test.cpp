@@ -1,5 +1,6 @@
-// SampleSAT's planned annealing moves (engine/infer/sample_sat.hpp): planning them ahead with
-// staged prefetching makes exactly the moves that planning each one just before it is made does.
+// SampleSAT's state (engine/infer/sample_sat.hpp): planning the annealing moves ahead with staged
+// prefetching makes exactly the moves that planning each one just before it is made does; the
+// clause counts and flip deltas hold with atoms repeated in a clause (the wide occurrences).
 
 #include "engine/infer/sample_sat.hpp"
 
@@ -47,6 +48,75 @@ TEST(SampleSat, PlanningAheadMakesTheSameMoves) {
     EXPECT_NE(ahead.values(), start) << "seed " << seed << ": the walk never moved";
     EXPECT_EQ(r1.next(), r2.next());
   }
+}
+
+// Clauses with an atom twice (p v p, p v !p, !p v !p v q) beside ordinary ones, and with `wide`
+// one atom four times (a change of its clause's count beyond the compact occurrences' +-3): after
+// every flip the false active clauses and single_clause_delta agree with counting the clauses.
+void check_repeated_atoms(bool wide) {
+  using testing::neg;
+  using testing::pos;
+  GroundNetwork net;
+  const auto a = testing::add_atoms(net, 5);
+  testing::soft(net, 1.5, {{pos(a[0]), pos(a[0])}});
+  testing::soft(net, 0.5, {{pos(a[1]), neg(a[1])}});
+  testing::hard(net, {{neg(a[2]), neg(a[2]), pos(a[3])}});
+  testing::soft(net, 2.0, {{neg(a[0]), pos(a[4]), neg(a[0]), pos(a[1])}});
+  testing::hard(net, {{pos(a[3]), neg(a[4])}});
+  testing::soft(net, 0.7, {{neg(a[1]), neg(a[2])}});
+  if (wide) testing::soft(net, 0.9, {{neg(a[4]), neg(a[4]), neg(a[3]), neg(a[4]), neg(a[4])}});
+  net.finalize();
+  SatState s(net);
+  for (std::size_t f = 0; f < net.num_features(); ++f) s.activate_feature(f);
+  std::vector<double> weight(net.num_clauses());
+  for (std::size_t c = 0; c < net.num_clauses(); ++c) {
+    const GroundFeature& feat = net.feature(net.clause_feature(c));
+    weight[c] = feat.hard ? -1.0 : feat.weight;
+  }
+  const std::vector<double> occurrence_weight = s.per_occurrence(weight);
+  const auto holds = [&](const std::vector<std::uint8_t>& v, std::size_t c) {
+    for (Literal l : net.clause(c)) {
+      if (l.holds(v[index(l.atom())] != 0)) return true;
+    }
+    return false;
+  };
+  const auto score = [&](const std::vector<std::uint8_t>& v, double& soft, std::int64_t& broken) {
+    soft = 0;
+    broken = 0;
+    for (std::size_t c = 0; c < net.num_clauses(); ++c) {
+      if (holds(v, c)) {
+        soft += weight[c] < 0 ? 0 : weight[c];
+      } else if (weight[c] < 0) {
+        ++broken;
+      }
+    }
+  };
+  Rng rng(7);
+  for (int step = 0; step < 200; ++step) {
+    const std::vector<std::uint8_t> v = s.values();
+    std::size_t false_clauses = 0;
+    for (std::size_t c = 0; c < net.num_clauses(); ++c) false_clauses += holds(v, c) ? 0 : 1;
+    ASSERT_EQ(s.num_false_active(), false_clauses) << "step " << step << " wide " << wide;
+    for (std::uint32_t x = 0; x < net.num_atoms(); ++x) {
+      double ds = 0;
+      std::int64_t dh = 0;
+      s.single_clause_delta(x, occurrence_weight, ds, dh);
+      std::vector<std::uint8_t> w = v;
+      w[x] ^= 1;
+      double soft0 = 0, soft1 = 0;
+      std::int64_t hard0 = 0, hard1 = 0;
+      score(v, soft0, hard0);
+      score(w, soft1, hard1);
+      EXPECT_NEAR(ds, soft1 - soft0, 1e-12) << "step " << step << " atom " << x;
+      EXPECT_EQ(dh, hard1 - hard0) << "step " << step << " atom " << x;
+    }
+    s.toggle(rng.below(static_cast<std::uint32_t>(net.num_atoms())));
+  }
+}
+
+TEST(SampleSat, RepeatedAtomsKeepTheCountsRight) {
+  check_repeated_atoms(false);
+  check_repeated_atoms(true);
 }
 
 }  // namespace
