@@ -121,7 +121,7 @@ class McSatChain final : public Chain {
         if (i + kClauseAhead < vars.size()) sat_.prefetch_clauses(vars[i + kClauseAhead].id);
         double ds = 0;
         std::int64_t dh = 0;
-        sat_.single_clause_delta(v.id, occurrence_weight_, ds, dh);
+        sat_.single_clause_delta(v.id, occurrence_weight_index_, weights_of_clauses_, ds, dh);
         const double p_flip = flip_probability_of(ds, dh);
         cur_[v.id] = sat_.value(v.id) ? 1.0 - p_flip : p_flip;
       }
@@ -174,7 +174,9 @@ class McSatChain final : public Chain {
   }
 
   // Whether every sampling variable is a plain atom (no block, no tie group) occurring only in
-  // single-clause features; fills occurrence_weight_ when so.
+  // single-clause features, and the network has at most 2^16 distinct feature weights; fills
+  // occurrence_weight_index_ and weights_of_clauses_ when so. (Otherwise the conditionals go
+  // through a WorldState: the same values, more slowly.)
   bool plain_atoms_in_single_clauses(const GroundNetwork& net) {
     std::vector<std::uint8_t> single(net.num_clauses(), 0);
     std::vector<double> weight(net.num_clauses(), 0.0);
@@ -188,7 +190,17 @@ class McSatChain final : public Chain {
     for (const Variable& v : plan_->variables) {
       if (v.is_block || v.is_group || !sat_.only_in(v.id, single)) return false;
     }
-    occurrence_weight_ = sat_.per_occurrence(weight);
+    std::vector<double> distinct(weight);
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    if (distinct.size() > std::size_t{1} << 16) return false;
+    std::vector<std::uint16_t> clause_index(net.num_clauses());
+    for (std::size_t c = 0; c < net.num_clauses(); ++c) {
+      clause_index[c] = static_cast<std::uint16_t>(
+          std::lower_bound(distinct.begin(), distinct.end(), weight[c]) - distinct.begin());
+    }
+    occurrence_weight_index_ = sat_.per_occurrence<std::uint16_t>(clause_index);
+    weights_of_clauses_ = std::move(distinct);
     return true;
   }
 
@@ -228,8 +240,9 @@ class McSatChain final : public Chain {
   bool gibbs_sweep_;
   bool plain_conditionals_ = false;
   // With plain_conditionals_: the feature weight of each occurrence's clause (-1: hard), in the
-  // order of SatState's occurrences.
-  std::vector<double> occurrence_weight_;
+  // order of SatState's occurrences, as an index into the distinct weights.
+  std::vector<std::uint16_t> occurrence_weight_index_;
+  std::vector<double> weights_of_clauses_;
   std::unique_ptr<WorldState> world_;  // the sample with feature-level counts, for conditionals
   std::vector<MirrorPair> pairs_;
   std::unique_ptr<SliceTies> slice_ties_;

@@ -102,22 +102,25 @@ class SatState {
 
   /// For an atom whose every feature is a single clause: the change of the satisfied soft
   /// weight (`dscore`) and of the violated hard clauses (`dhard`) that flipping it would make,
-  /// from this state's true-literal counts. `occurrence_weight` holds, per occurrence (see
-  /// per_occurrence), its clause's feature weight, or -1 for hard ones (soft weights are >= 0):
-  /// read in the order of the occurrences, not at each clause's place (issue 18: cache misses).
-  /// The same sums, in the same order, as WorldState::flip_delta, without keeping a WorldState
-  /// in step.
-  void single_clause_delta(std::uint32_t atom, std::span<const double> occurrence_weight,
-                           double& dscore, std::int64_t& dhard) const {
+  /// from this state's true-literal counts. Per occurrence (see per_occurrence), its clause's
+  /// feature weight, or -1 for hard ones (soft weights are >= 0), is
+  /// weights[weight_index[k]]: read in the order of the occurrences, not at each clause's place
+  /// (issue 18: cache misses), and 2 bytes an occurrence instead of 8 (each sample reads every
+  /// occurrence's; a network has few distinct weights). The same sums, in the same order, as
+  /// WorldState::flip_delta, without keeping a WorldState in step.
+  void single_clause_delta(std::uint32_t atom, std::span<const std::uint16_t> weight_index,
+                           std::span<const double> weights, double& dscore,
+                           std::int64_t& dhard) const {
     if (wide_.empty()) {
-      single_clause_delta_as<false>(atom, occurrence_weight, dscore, dhard);
+      single_clause_delta_as<false>(atom, weight_index, weights, dscore, dhard);
     } else {
-      single_clause_delta_as<true>(atom, occurrence_weight, dscore, dhard);
+      single_clause_delta_as<true>(atom, weight_index, weights, dscore, dhard);
     }
   }
   template <bool kWideToo>
-  void single_clause_delta_as(std::uint32_t atom, std::span<const double> occurrence_weight,
-                              double& dscore, std::int64_t& dhard) const {
+  void single_clause_delta_as(std::uint32_t atom, std::span<const std::uint16_t> weight_index,
+                              std::span<const double> weights, double& dscore,
+                              std::int64_t& dhard) const {
     const bool now = values_[atom] == 0;
     dscore = 0;
     dhard = 0;
@@ -127,7 +130,7 @@ class SatState {
       const std::uint32_t before = cs_[o.clause] & ~kActive;
       const std::uint32_t after = before + change(o, now);
       if ((before > 0) == (after > 0)) continue;
-      const double w = occurrence_weight[k];
+      const double w = weights[weight_index[k]];
       const bool will = after > 0;
       if (w < 0) {
         dhard += will ? -1 : 1;
@@ -138,8 +141,9 @@ class SatState {
   }
   /// A value per clause laid out per occurrence, as single_clause_delta reads it: entry k is
   /// per_clause[c] for the clause c of the k-th (atom, clause) occurrence.
-  [[nodiscard]] std::vector<double> per_occurrence(std::span<const double> per_clause) const {
-    std::vector<double> out(occ_.size());
+  template <typename T>
+  [[nodiscard]] std::vector<T> per_occurrence(std::span<const T> per_clause) const {
+    std::vector<T> out(occ_.size());
     for (std::size_t k = 0; k < occ_.size(); ++k) out[k] = per_clause[decode(occ_[k]).clause];
     return out;
   }

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <numeric>
@@ -50,10 +51,12 @@ TEST(SampleSat, PlanningAheadMakesTheSameMoves) {
   }
 }
 
-// Clauses with an atom twice (p v p, p v !p, !p v !p v q) beside ordinary ones, and with `wide`
-// one atom four times (a change of its clause's count beyond the compact occurrences' +-3): after
-// every flip the false active clauses and single_clause_delta agree with counting the clauses.
-void check_repeated_atoms(bool wide) {
+// Clauses with an atom twice (p v p, p v !p, !p v !p v q) beside ordinary ones; with `wide` one
+// atom four times (a change of its clause's count beyond the compact occurrences' +-3); with
+// `long_clause` a clause of 2^15 negative literals, true in the all-false start (a count beyond
+// 15 bits: clause states of 16 bits with an active bit would not hold it). After every flip the
+// false active clauses and single_clause_delta agree with counting the clauses.
+void check_repeated_atoms(bool wide, bool long_clause) {
   using testing::neg;
   using testing::pos;
   GroundNetwork net;
@@ -65,6 +68,12 @@ void check_repeated_atoms(bool wide) {
   testing::hard(net, {{pos(a[3]), neg(a[4])}});
   testing::soft(net, 0.7, {{neg(a[1]), neg(a[2])}});
   if (wide) testing::soft(net, 0.9, {{neg(a[4]), neg(a[4]), neg(a[3]), neg(a[4]), neg(a[4])}});
+  if (long_clause) {
+    std::vector<Literal> lits;
+    for (AtomId x : testing::add_atoms(net, std::size_t{1} << 15)) lits.push_back(neg(x));
+    testing::soft(net, 0.3, {lits});
+    testing::hard(net, {{pos(a[2]), neg(make_id<AtomId>(5))}});
+  }
   net.finalize();
   SatState s(net);
   for (std::size_t f = 0; f < net.num_features(); ++f) s.activate_feature(f);
@@ -73,7 +82,10 @@ void check_repeated_atoms(bool wide) {
     const GroundFeature& feat = net.feature(net.clause_feature(c));
     weight[c] = feat.hard ? -1.0 : feat.weight;
   }
-  const std::vector<double> occurrence_weight = s.per_occurrence(weight);
+  // The weights as indexes into a table of them (the clauses' own order: no two share an entry).
+  std::vector<std::uint16_t> clause_index(net.num_clauses());
+  std::iota(clause_index.begin(), clause_index.end(), std::uint16_t{0});
+  const std::vector<std::uint16_t> occurrence_index = s.per_occurrence<std::uint16_t>(clause_index);
   const auto holds = [&](const std::vector<std::uint8_t>& v, std::size_t c) {
     for (Literal l : net.clause(c)) {
       if (l.holds(v[index(l.atom())] != 0)) return true;
@@ -96,11 +108,12 @@ void check_repeated_atoms(bool wide) {
     const std::vector<std::uint8_t> v = s.values();
     std::size_t false_clauses = 0;
     for (std::size_t c = 0; c < net.num_clauses(); ++c) false_clauses += holds(v, c) ? 0 : 1;
-    ASSERT_EQ(s.num_false_active(), false_clauses) << "step " << step << " wide " << wide;
-    for (std::uint32_t x = 0; x < net.num_atoms(); ++x) {
+    ASSERT_EQ(s.num_false_active(), false_clauses)
+        << "step " << step << " wide " << wide << " long " << long_clause;
+    for (std::uint32_t x = 0; x < std::min<std::size_t>(net.num_atoms(), 6); ++x) {
       double ds = 0;
       std::int64_t dh = 0;
-      s.single_clause_delta(x, occurrence_weight, ds, dh);
+      s.single_clause_delta(x, occurrence_index, weight, ds, dh);
       std::vector<std::uint8_t> w = v;
       w[x] ^= 1;
       double soft0 = 0, soft1 = 0;
@@ -110,13 +123,14 @@ void check_repeated_atoms(bool wide) {
       EXPECT_NEAR(ds, soft1 - soft0, 1e-12) << "step " << step << " atom " << x;
       EXPECT_EQ(dh, hard1 - hard0) << "step " << step << " atom " << x;
     }
-    s.toggle(rng.below(static_cast<std::uint32_t>(net.num_atoms())));
+    s.toggle(rng.below(static_cast<std::uint32_t>(std::min<std::size_t>(net.num_atoms(), 7))));
   }
 }
 
 TEST(SampleSat, RepeatedAtomsKeepTheCountsRight) {
-  check_repeated_atoms(false);
-  check_repeated_atoms(true);
+  check_repeated_atoms(false, false);
+  check_repeated_atoms(true, false);
+  check_repeated_atoms(true, true);
 }
 
 }  // namespace
