@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <span>
-#include <utility>
 
 #include "engine/infer/chains.hpp"
 #include "engine/infer/conditionals.hpp"
@@ -53,7 +51,6 @@ class McSatChain final : public Chain {
     for (const auto& [begin, end] : soft_) units = units && end == begin + 1;
     if (units) {
       for (const auto& range : soft_) soft_units_.push_back(range.first);
-      use_runs_ = set_up_runs();
     }
     params_.walksat_probability = options.walksat_probability;
     params_.noise = options.walksat_noise;
@@ -87,14 +84,7 @@ class McSatChain final : public Chain {
   void step() override {
     sat_.clear_active();
     for (std::uint32_t f : hard_) sat_.activate_feature(f);
-    if (use_runs_) {
-      const std::span<const std::uint16_t> index(select_index_);
-      std::size_t at = 0;
-      for (const auto& [first, length] : runs_) {
-        sat_.activate_satisfied_run(first, index.subspan(at, length), thresholds_, rng_);
-        at += length;
-      }
-    } else if (!soft_units_.empty()) {
+    if (!soft_units_.empty()) {
       sat_.activate_satisfied_units(soft_units_, select_, rng_);
     } else {
       for (std::size_t i = 0; i < soft_.size(); ++i) {
@@ -183,36 +173,6 @@ class McSatChain final : public Chain {
     if (gibbs_sweep_) soft_group_moves(w);
   }
 
-  // Whether the soft units form runs of consecutive clauses (on average at least 4 a run: the
-  // features of the exactly solved components break them) with at most 2^16 distinct
-  // thresholds; fills runs_, select_index_ and thresholds_ when so.
-  bool set_up_runs() {
-    if (soft_units_.empty()) return false;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> runs;
-    for (std::size_t i = 0; i < soft_units_.size(); ++i) {
-      if (i > 0 && soft_units_[i] == soft_units_[i - 1] + 1) {
-        ++runs.back().second;
-      } else {
-        runs.emplace_back(soft_units_[i], 1);
-      }
-    }
-    if (runs.size() * 4 > soft_units_.size()) return false;
-    std::vector<std::uint64_t> distinct(select_);
-    std::sort(distinct.begin(), distinct.end());
-    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-    if (distinct.size() > std::size_t{1} << 16) return false;
-    select_index_.resize(select_.size());
-    for (std::size_t i = 0; i < select_.size(); ++i) {
-      select_index_[i] = static_cast<std::uint16_t>(
-          std::lower_bound(distinct.begin(), distinct.end(), select_[i]) - distinct.begin());
-    }
-    thresholds_ = std::move(distinct);
-    runs_ = std::move(runs);
-    std::vector<std::uint32_t>().swap(soft_units_);  // not read again
-    std::vector<std::uint64_t>().swap(select_);
-    return true;
-  }
-
   // Whether every sampling variable is a plain atom (no block, no tie group) occurring only in
   // single-clause features, and the network has at most 2^16 distinct feature weights; fills
   // occurrence_weight_index_ and weights_of_clauses_ when so. (Otherwise the conditionals go
@@ -275,12 +235,6 @@ class McSatChain final : public Chain {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> soft_;  // clause ranges of soft features
   std::vector<std::uint64_t> select_;      // per soft feature: ceil((1 - e^{-w}) * 2^53)
   std::vector<std::uint32_t> soft_units_;  // the clause of each soft feature, when all have one
-  // When the soft units form runs of consecutive clauses: the runs (first clause, length) and
-  // each unit's threshold as an index into the distinct ones (SatState::activate_satisfied_run).
-  bool use_runs_ = false;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> runs_;
-  std::vector<std::uint16_t> select_index_;
-  std::vector<std::uint64_t> thresholds_;
   SampleSatParams params_;
   bool rao_blackwell_;
   bool gibbs_sweep_;

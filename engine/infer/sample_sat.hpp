@@ -96,29 +96,6 @@ class SatState {
     }
     active_list_.resize(n0 + n);
   }
-  /// The same for the run of clauses first, first + 1, ... (one per entry of select_index), with
-  /// threshold thresholds[select_index[i]] for clause first + i: when the soft units are
-  /// consecutive clauses and have few distinct weights (the smokers), no clause list and 2 bytes
-  /// a threshold instead of 12 bytes a clause are read each sample (issue 18: what streams through
-  /// the caches every sample evicts the clause states the moves read). Same draws, same result.
-  void activate_satisfied_run(std::uint32_t first, std::span<const std::uint16_t> select_index,
-                              std::span<const std::uint64_t> thresholds, Rng& rng) {
-    const std::size_t n0 = active_list_.size();
-    active_list_.resize(n0 + select_index.size());
-    std::uint32_t* out = active_list_.data() + n0;
-    std::uint32_t* cs = cs_.data() + first;
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < select_index.size(); ++i) {
-      const std::uint32_t state = cs[i];
-      const auto take =
-          static_cast<std::uint32_t>((rng.next() >> 11) < thresholds[select_index[i]]) &
-          static_cast<std::uint32_t>(state != 0);
-      cs[i] = state | (take << 31);
-      out[n] = first + static_cast<std::uint32_t>(i);
-      n += take;
-    }
-    active_list_.resize(n0 + n);
-  }
   [[nodiscard]] bool active(std::uint32_t c) const { return (cs_[c] & kActive) != 0; }
   /// Flips one atom outside any move (the caller keeps blocks consistent).
   void toggle(std::uint32_t atom) { flip(atom); }
