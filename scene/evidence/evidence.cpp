@@ -133,6 +133,7 @@ double sidak_k(double k, std::size_t tests) {
   // alpha_m); Phi(-x) = erfc(x / sqrt 2) / 2 and the complement keep the tails exact.
   const double alpha = 0.5 * std::erfc(k / std::numbers::sqrt2);
   const double alpha_m = -std::expm1(std::log1p(-alpha) / static_cast<double>(tests));
+  if (!(alpha_m > 0)) return k;  // k beyond double's tail: no test fails at it anyway
   return boost::math::quantile(boost::math::complement(boost::math::normal(), alpha_m));
 }
 
@@ -177,7 +178,7 @@ const char* contact_kind_name(ContactKind k) {
 
 namespace {
 
-/// classify_pair with the intersect K given (scene_intersect_k).
+/// classify_pair with the contact and intersect K given (scene_contact_k, scene_intersect_k).
 PairEvidence classify_pair_at(const Box& a, const Box& b, const EvidenceOptions& options,
                               double k_contact, double k_depth, bool explain,
                               const Eigen::Matrix3d* covariance_sum) {
@@ -189,7 +190,7 @@ PairEvidence classify_pair_at(const Box& a, const Box& b, const EvidenceOptions&
     const double lambda_max =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(*covariance_sum, Eigen::EigenvaluesOnly)
             .eigenvalues()(2);
-    tol = std::max(tol, options.uncertainty_k * std::sqrt(std::max(0.0, lambda_max)));
+    tol = std::max(tol, k_contact * std::sqrt(std::max(0.0, lambda_max)));
   }
   double depth_tol = options.intersect_depth_m;
   // 1. Bounding spheres: a cheap lower bound of the distance.

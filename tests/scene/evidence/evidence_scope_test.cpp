@@ -50,6 +50,7 @@ TEST(EvidenceScope, SidakKeepsTheRateOfTheWholeScene) {
   EXPECT_DOUBLE_EQ(sidak_k(2.5, 1), 2.5);
   EXPECT_DOUBLE_EQ(sidak_k(2.5, 0), 2.5);
   EXPECT_DOUBLE_EQ(sidak_k(0.0, 30), 0.0);
+  EXPECT_DOUBLE_EQ(sidak_k(50.0, 30), 50.0);  // past double's tail: unchanged, no throw
   for (std::size_t m : {2, 5, 15, 30, 1000}) {
     const double k = sidak_k(2.5, m);
     // All m tests pass together as often as one passes at 2.5.
