@@ -159,6 +159,16 @@ Pose towards(const Pose& a, const Pose& b, double f) {
   return out;
 }
 
+/// True when Ctrl-C was pressed (DdmcmcOptions::cancel).
+bool cancel_requested(const DdmcmcOptions& options) {
+  return options.cancel != nullptr && options.cancel->load();
+}
+
+/// True when the chain (or the polish) must stop: cancelled, or `now` past the deadline.
+bool stop_requested(const DdmcmcOptions& options, Clock::time_point now) {
+  return cancel_requested(options) || now >= options.deadline;
+}
+
 /// DdmcmcOptions::polish_rounds on result.best.
 void polish_best(const Scene& scene, const Likelihood& likelihood, ScenePrior& prior,
                  std::span<const std::optional<Pose>> fits, const DdmcmcOptions& options,
@@ -169,10 +179,7 @@ void polish_best(const Scene& scene, const Likelihood& likelihood, ScenePrior& p
   std::vector<double> object_ll(n_obj);
   for (std::size_t i = 0; i < n_obj; ++i)
     object_ll[i] = likelihood.object_log_likelihood(i, best.poses[i]);
-  auto stop = [&] {
-    return (options.cancel != nullptr && options.cancel->load()) ||
-           Clock::now() >= options.deadline;
-  };
+  auto stop = [&] { return stop_requested(options, Clock::now()); };
   for (std::uint32_t round = 0; round < options.polish_rounds; ++round) {
     bool changed = false;
     for (std::size_t i = 0; i < n_obj && !stop(); ++i) {
@@ -323,9 +330,9 @@ DdmcmcResult run_ddmcmc(const Scene& scene, const Likelihood& likelihood, SceneP
       break;
     }
     auto t0 = Clock::now();
-    if ((options.cancel != nullptr && options.cancel->load()) || t0 >= options.deadline) {
+    if (stop_requested(options, t0)) {
       result.stopped_early = true;
-      result.cancelled = options.cancel != nullptr && options.cancel->load();
+      result.cancelled = cancel_requested(options);
       break;
     }
     DdmcmcStep step;
