@@ -14,19 +14,20 @@ SatState::SatState(const GroundNetwork& net)
       block_true_(net.num_blocks(), kNone) {
   // Occurrences, one entry per (atom, clause): counted, then filled in clause order.
   const std::size_t n_atoms = net.num_atoms();
-  occ_begin_.assign(n_atoms + 1, 0);
+  if (net.num_blocks() >= kPairable) throw std::length_error("SampleSAT: too many mutex blocks");
+  std::vector<std::uint32_t> occ_begin(n_atoms + 1, 0);
   std::vector<std::uint32_t> last(n_atoms, kNone);  // the last clause counted for each atom
   for (std::size_t c = 0; c < net.num_clauses(); ++c) {
     for (Literal l : net.clause(c)) {
       const std::uint32_t a = index(l.atom());
       if (last[a] == c) continue;
       last[a] = static_cast<std::uint32_t>(c);
-      ++occ_begin_[a + 1];
+      ++occ_begin[a + 1];
     }
   }
-  for (std::size_t a = 0; a < n_atoms; ++a) occ_begin_[a + 1] += occ_begin_[a];
-  occ_.assign(occ_begin_.back(), 0);
-  std::vector<std::uint32_t> fill(occ_begin_.begin(), occ_begin_.end() - 1);
+  for (std::size_t a = 0; a < n_atoms; ++a) occ_begin[a + 1] += occ_begin[a];
+  occ_.assign(occ_begin.back(), 0);
+  std::vector<std::uint32_t> fill(occ_begin.begin(), occ_begin.end() - 1);
   std::fill(last.begin(), last.end(), kNone);
   constexpr std::size_t kCompactClauses = std::size_t{1} << 29;
   for (std::size_t c = 0; c < net.num_clauses(); ++c) {
@@ -54,13 +55,13 @@ SatState::SatState(const GroundNetwork& net)
       occ_[fill[a]++] = e;
     }
   }
-  pairable_.assign(net.num_atoms(), 0);
-  for (std::size_t a = 0; a < net.num_atoms(); ++a) {
-    const std::size_t degree = occ_begin_[a + 1] - occ_begin_[a];
-    pairable_[a] = net.atom_block(make_id<AtomId>(a)) == GroundNetwork::kNoBlock && degree > 0 &&
-                           degree <= kMaxPairDegree
-                       ? 1
-                       : 0;
+  slots_.resize(n_atoms + 1);
+  for (std::size_t a = 0; a <= n_atoms; ++a) slots_[a].occ_begin = occ_begin[a];
+  for (std::size_t a = 0; a < n_atoms; ++a) {
+    const std::size_t degree = occ_begin[a + 1] - occ_begin[a];
+    const std::uint32_t b = net.atom_block(make_id<AtomId>(a));
+    slots_[a].block =
+        b == GroundNetwork::kNoBlock && degree > 0 && degree <= kMaxPairDegree ? kPairable : b;
   }
   assign(canonical_state(net));
 }
@@ -136,7 +137,7 @@ void SatState::flip_as(std::uint32_t atom) {
       unsat_pos_[c] = kNone;
     }
   }
-  std::uint32_t b = net_->atom_block(make_id<AtomId>(atom));
+  const std::uint32_t b = block_of(atom);
   if (b != GroundNetwork::kNoBlock) {
     if (now) {
       block_true_[b] = atom;
@@ -182,7 +183,7 @@ int SatState::delta(const Move& m) {
 Move SatState::make_literal_true(Literal l, Rng& rng) const {
   const std::uint32_t x = index(l.atom());
   if (frozen(x)) return {};
-  const std::uint32_t b = net_->atom_block(l.atom());
+  const std::uint32_t b = block_of(x);
   if (b == GroundNetwork::kNoBlock) return {x, kNone};
   const bool want = !l.negated();
   const std::uint32_t t = block_true_[b];
@@ -198,7 +199,7 @@ Move SatState::make_literal_true(Literal l, Rng& rng) const {
 }
 
 Move SatState::random_move(std::uint32_t x, Rng& rng) const {
-  const std::uint32_t b = net_->atom_block(make_id<AtomId>(x));
+  const std::uint32_t b = block_of(x);
   if (b == GroundNetwork::kNoBlock) return {x, kNone};
   const std::uint32_t t = block_true_[b];
   if (values_[x] == 0) return t == kNone ? Move{x, kNone} : Move{t, x};
@@ -286,7 +287,7 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
   // from the state with both flipped has the same probability: a symmetric proposal. Atoms in
   // many clauses (Smokes(x) with every Friends(x, y)) are left out of pair moves: their deltas
   // are expensive and the barriers pair moves cross are between atoms of small clauses; also a
-  // property of the static structure (pairable_: one byte an atom).
+  // property of the static structure (in the atom's slot).
   // Below the bound each move is planned just before it is made, and nothing is prefetched.
   const bool staged =
       occ_.size() * sizeof(occ_[0]) + cs_.size() * sizeof(cs_[0]) > p.plan_ahead_above_bytes;
@@ -311,10 +312,8 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
   };
   const auto prefetch_index = [&](std::uint32_t atom) {
     if (!staged) return;
-    __builtin_prefetch(occ_begin_.data() + atom);
-    __builtin_prefetch(pairable_.data() + atom);
+    __builtin_prefetch(slots_.data() + atom);
     __builtin_prefetch(values_.data() + atom);
-    net_->prefetch_atom_block(make_id<AtomId>(atom));
   };
   // The stages of a planned move, kStage[k] annealing moves before it is made: each reads what
   // an earlier stage asked for and asks for what the next one reads.
@@ -327,7 +326,7 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
         break;
       case 1:  // its occurrences; whether it pairs
         if (staged) prefetch_occurrences(m.x);
-        m.pair = m.pair && pairable_[m.x] != 0;
+        m.pair = m.pair && pairable(m.x);
         break;
       case 2:  // its clause states; the pair's clause
         if (staged) prefetch_clauses(m.x);
@@ -349,7 +348,7 @@ void SatState::sample(Rng& rng, const SampleSatParams& p, std::span<const std::u
         break;
       case 5:  // its occurrences, when it pairs (no move otherwise, as always)
         if (m.y != kNone) {
-          if (m.y == m.x || pairable_[m.y] == 0) {
+          if (m.y == m.x || !pairable(m.y)) {
             m.y = kNone;
           } else if (staged) {
             prefetch_occurrences(m.y);

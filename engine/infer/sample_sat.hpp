@@ -124,8 +124,8 @@ class SatState {
     const bool now = values_[atom] == 0;
     dscore = 0;
     dhard = 0;
-    const std::uint32_t first = occ_begin_[atom];
-    for (std::uint32_t k = first; k < occ_begin_[atom + 1]; ++k) {
+    const std::uint32_t first = slots_[atom].occ_begin;
+    for (std::uint32_t k = first; k < slots_[atom + 1].occ_begin; ++k) {
       const Occurrence o = decode<kWideToo>(occ_[k]);
       const std::uint32_t before = cs_[o.clause] & ~kActive;
       const std::uint32_t after = before + change(o, now);
@@ -150,8 +150,8 @@ class SatState {
   /// Asks the cache for the occurrence list of `atom`, every cache line of it (a hint; changes
   /// nothing).
   void prefetch_occurrences(std::uint32_t atom) const {
-    const auto begin = reinterpret_cast<std::uintptr_t>(occ_.data() + occ_begin_[atom]);
-    const auto end = reinterpret_cast<std::uintptr_t>(occ_.data() + occ_begin_[atom + 1]);
+    const auto begin = reinterpret_cast<std::uintptr_t>(occ_.data() + slots_[atom].occ_begin);
+    const auto end = reinterpret_cast<std::uintptr_t>(occ_.data() + slots_[atom + 1].occ_begin);
     for (std::uintptr_t line = begin & ~std::uintptr_t{63}; line < end; line += 64) {
       __builtin_prefetch(reinterpret_cast<const void*>(line));
     }
@@ -257,16 +257,28 @@ class SatState {
     return static_cast<std::uint32_t>(now ? o.change : -o.change);
   }
   [[nodiscard]] std::span<const std::uint32_t> occ(std::uint32_t atom) const {
-    return {occ_.data() + occ_begin_[atom], occ_.data() + occ_begin_[atom + 1]};
+    return {occ_.data() + slots_[atom].occ_begin, occ_.data() + slots_[atom + 1].occ_begin};
   }
 
   const GroundNetwork* net_;
   /// Atoms in more clauses than this are left out of pair moves (see sample).
   static constexpr std::size_t kMaxPairDegree = 64;
-  /// Per atom: 1 when it may take part in a pair move (in no block, in 1 to kMaxPairDegree
-  /// clauses), a property of the static structure.
-  std::vector<std::uint8_t> pairable_;
-  std::vector<std::uint32_t> occ_begin_;
+  /// Per atom, and one past the last for the end of its occurrences, what a move reads before
+  /// the occurrences, in one 8-byte entry (issue 18: each per-atom table of its own was another
+  /// cache line every move waited on at 128,000 people): where the atom's occurrences begin, and
+  /// its mutex block, or kNoBlock, or kPairable for an atom in no block that may take part in a
+  /// pair move (in 1 to kMaxPairDegree clauses; a property of the static structure).
+  struct AtomSlot {
+    std::uint32_t occ_begin = 0;
+    std::uint32_t block = GroundNetwork::kNoBlock;
+  };
+  static constexpr std::uint32_t kPairable = GroundNetwork::kNoBlock - 1;
+  std::vector<AtomSlot> slots_;
+  [[nodiscard]] std::uint32_t block_of(std::uint32_t x) const {
+    const std::uint32_t b = slots_[x].block;
+    return b >= kPairable ? GroundNetwork::kNoBlock : b;
+  }
+  [[nodiscard]] bool pairable(std::uint32_t x) const { return slots_[x].block == kPairable; }
   std::vector<std::uint32_t> occ_;
   std::vector<Wide> wide_;
   std::vector<std::uint8_t> values_;
