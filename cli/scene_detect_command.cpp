@@ -13,6 +13,7 @@
 #include "cli/scene_imaging.hpp"
 #include "scene/imaging/detect.hpp"
 #include "scene/imaging/image_io.hpp"
+#include "scene/imaging/refine_dense.hpp"
 #include "scene/model/io.hpp"
 
 namespace ksmc::cli {
@@ -26,6 +27,7 @@ struct DetectArgs {
   std::vector<std::string> images;
   bool table_from_calib = false;
   bool timing = false;
+  std::string final_refine = "dense";
   scene::DetectOptions options;
 };
 
@@ -44,6 +46,9 @@ int run_detect(DetectArgs& a) {
     return kBadInput;
   };
   if (auto bad = a.options.validate(); !bad.empty()) return error("invalid option: " + bad);
+  if (a.final_refine != "dense" && a.final_refine != "keypoints")
+    return error(
+        fmt::format("--final-refine: expected dense or keypoints, got '{}'", a.final_refine));
   for (const auto* p : {&a.calib, &a.db})
     if (auto bad = unreadable_file(*p); !bad.empty()) return error(bad);
   if (!a.debug_dir.empty())
@@ -112,7 +117,10 @@ int run_detect(DetectArgs& a) {
     }
     std::vector<std::string> rel;
     for (const auto& p : paths) rel.push_back(relative_to(p, a.output));
-    const scene::Scene out = scene::detection_scene(det, in, db, rel);
+    scene::DenseRefineOptions refine;
+    refine.enabled = a.final_refine == "dense";
+    refine.depth_scale = a.options.depth_scale;
+    const scene::Scene out = scene::detection_scene(det, in, db, rel, refine);
     if (!a.debug_dir.empty()) {
       std::vector<std::pair<std::string, std::string>> files;
       for (auto& [name, png] : scene::debug_pictures(det, in, db))
@@ -184,6 +192,10 @@ void add_scene_detect_command(CLI::App& scene_app, Runner& run) {
   cmd->add_option("--inlier-m", o.inlier_m, "Inlier distance of a match to a pose, metres")
       ->capture_default_str();
   cmd->add_option("--ratio", o.db_ratio, "Lowe's ratio for database matches")
+      ->capture_default_str();
+  cmd->add_option("--final-refine", a->final_refine,
+                  "Final pose fit: dense (keypoints and the box faces' planes against the depth "
+                  "image or the stereo pair's grey values) or keypoints (the keypoints alone)")
       ->capture_default_str();
   cmd->add_flag("--timing", a->timing, "Print the wall-clock time of each step (stderr)");
   cmd->add_flag("--table-from-calib", a->table_from_calib,

@@ -19,6 +19,7 @@ add_library(ksmc_scene_imaging STATIC
   table_plane.cpp
   detect.cpp
   detect_scene.cpp
+  refine_dense.cpp
   debug_draw.cpp
 )
 add_library(ksmc::scene_imaging ALIAS ksmc_scene_imaging)

@@ -7,12 +7,19 @@
 #include "scene/analysis/likelihood.hpp"
 #include "scene/analysis/pnp.hpp"
 #include "scene/imaging/detect.hpp"
+#include "scene/imaging/refine_dense.hpp"
 #include "scene/model/constant_name.hpp"
 
 namespace ksmc::scene {
 
 Scene detection_scene(const Detection& det, const DetectInput& input, const ObjectDb& db,
                       const std::vector<std::string>& image_paths) {
+  return detection_scene(det, input, db, image_paths, DenseRefineOptions{});
+}
+
+Scene detection_scene(const Detection& det, const DetectInput& input, const ObjectDb& db,
+                      const std::vector<std::string>& image_paths,
+                      const DenseRefineOptions& refine) {
   Scene s;
   s.version = 2;
   s.camera = input.rig.camera;
@@ -58,19 +65,29 @@ Scene detection_scene(const Detection& det, const DetectInput& input, const Obje
       }
       if (s.depth) kp.depth_m.push_back(c.depth_m > 0 ? c.depth_m : nan);
     }
-    nlohmann::json extra = {{"detector", "ksmc scene detect"},
-                            {"db_object", dbo.name},
-                            {"inliers", best.inliers.size()},
-                            {"triples", best.members}};
-    o.extra_json = extra.dump();
     s.objects.push_back(std::move(o));
   }
   // The final fit of each best pose: Levenberg-Marquardt on the reprojection error of its
   // inlier keypoints in every view (and their depths), the analysis' sensor model
-  // (scene/analysis/pnp.hpp); pixels are more precise than triangulated depths.
+  // (scene/analysis/pnp.hpp); pixels are more precise than triangulated depths. Then the dense
+  // refinement (refine_dense.hpp): the same keypoint residuals with the box faces' planes fitted
+  // to the depth image (RGB-D) or to the right image's grey values (stereo).
   const Likelihood likelihood(s);
   for (std::size_t i = 0; i < s.objects.size(); ++i)
     s.objects[i].pose_table = refine_pose(likelihood, i, s.objects[i].pose_table);
+  const DenseRefiner dense(input.rig, input.colour, input.depth, refine);
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    DenseRefineStats st;
+    s.objects[i].pose_table = dense.refine(s, likelihood, i, s.objects[i].pose_table, &st);
+    const PoseCluster& best = det.objects[i].hypotheses.front();
+    nlohmann::json extra = {
+        {"detector", "ksmc scene detect"},
+        {"db_object", db.objects[static_cast<std::size_t>(det.objects[i].db_object)].name},
+        {"inliers", best.inliers.size()},
+        {"triples", best.members},
+        {"dense_samples", st.samples}};
+    s.objects[i].extra_json = extra.dump();
+  }
   nlohmann::json per_object = nlohmann::json::object();
   nlohmann::json stats = nlohmann::json::object();
   std::size_t ratio_matches = 0;
