@@ -120,7 +120,12 @@ int run_detect(DetectArgs& a) {
     scene::DenseRefineOptions refine;
     refine.enabled = a.final_refine == "dense";
     refine.depth_scale = a.options.depth_scale;
+    const auto t1 = std::chrono::steady_clock::now();
     const scene::Scene out = scene::detection_scene(det, in, db, rel, refine);
+    if (a.timing)
+      std::cerr << fmt::format(
+          "{}: timing: final pose fit ({}) {:.3f} s\n", kDetect, a.final_refine,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
     if (!a.debug_dir.empty()) {
       std::vector<std::pair<std::string, std::string>> files;
       for (auto& [name, png] : scene::debug_pictures(det, in, db))

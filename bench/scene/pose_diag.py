@@ -161,7 +161,9 @@ def main():
                     mean_px.setdefault(ci, []).append((uv[0] - u, uv[1] - v))
                     obs["pix"].append((cam, m, (uv[0] + shift[0], uv[1] + shift[1])))
             if "depth_m" in kp:
-                cam = det["cameras"][depth.get("camera", 0) if depth else 0]
+                which = depth.get("camera", 0) if depth else 0
+                cam = next((c for c in det["cameras"] if c["id"] == which), None) \
+                    if isinstance(which, str) else det["cameras"][which]
                 for m, z in zip(kp["model"], kp["depth_m"]):
                     if z is not None:
                         _, zc = bench.project(cam, true_pose, m)

@@ -219,6 +219,22 @@ Pose DenseRefiner::refine(const Scene& scene, const Likelihood& likelihood, std:
         others.push_back((camera_from_table * scene.objects[j].pose_table).inverse());
         other_h.push_back(scene.objects[j].half_extents);
       }
+    // Stereo: the right camera sees the point of face f at camera point p too (the face is the
+    // first thing its ray meets, no other detected box in front).
+    auto seen_in_right = [&](const Pose& box_from_c, int f, const Eigen::Vector3d& p) {
+      const Eigen::Vector3d q = right_from_cam * p;
+      if (q.z() <= 1e-6) return false;
+      const Eigen::Vector3d ray = q / q.z();
+      const Pose box_from_right = box_from_c * right_from_cam.inverse();
+      double tr = 0;
+      if (first_face(box_from_right, h, ray, tr) != f || std::abs(tr - q.z()) > 1e-3) return false;
+      for (std::size_t j = 0; j < others.size(); ++j) {
+        double tj = 0;
+        if (first_face(others[j] * right_from_cam.inverse(), other_h[j], ray, tj) >= 0 && tj < tr)
+          return false;
+      }
+      return true;
+    };
     std::vector<cv::Point2f> px;
     std::vector<int> faces;
     for (int v = y0; v <= y1; v += step)
@@ -240,6 +256,8 @@ Pose DenseRefiner::refine(const Scene& scene, const Likelihood& likelihood, std:
           keep =
               first_face(others[j], other_h[j], K_inv * Eigen::Vector3d(u, v, 1), tj) < 0 || tj > t;
         }
+        if (keep && stereo_)
+          keep = seen_in_right(box_from_cam, f, t * (K_inv * Eigen::Vector3d(u, v, 1)));
         if (!keep) continue;
         if (stereo_) {
           const cv::Mat& g = grey_[0];
