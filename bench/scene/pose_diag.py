@@ -190,11 +190,18 @@ def main():
     if face_off:
         print(f"database points off their face plane, mm: median {statistics.median(face_off):.4f}, "
               f"max {max(face_off):.4f}")
-    print("inliers  detected(mm,deg)  GN-from-true(mm,deg)  GN-from-detected(mm,deg)")
+    print("inliers  detected(mm,deg)  keypoint-fit-from-true(mm,deg)  from-detected(mm,deg)")
     for r in sorted(rows):
         print(f"{r[0]:4d}  {r[1][0]:6.2f} {r[1][1]:5.2f}   {r[2][0]:6.2f} {r[2][1]:5.2f}   "
               f"{r[3][0]:6.2f} {r[3][1]:5.2f}   {r[4]} {r[5]}")
-    for label, idx in (("detected", 1), ("GN from true", 2), ("GN from detected", 3)):
+    for lo, hi in ((0, 20), (20, 40), (40, 80), (80, 10 ** 6)):
+        b = [r for r in rows if lo <= r[0] < hi]
+        if b:
+            print(f"detected with {lo}-{hi} inliers: n {len(b)}, median "
+                  f"{statistics.median(r[1][0] for r in b):.2f} mm, "
+                  f"{statistics.median(r[1][1] for r in b):.2f} deg")
+    for label, idx in (("detected", 1), ("keypoints-only fit from the true pose", 2),
+                       ("keypoints-only fit from the detected pose", 3)):
         print(f"{label}: median {statistics.median(r[idx][0] for r in rows):.2f} mm, "
               f"{statistics.median(r[idx][1] for r in rows):.2f} deg (n {len(rows)})")
 

@@ -104,14 +104,15 @@ Eigen::Vector3d on_face_plane(const Pose& T_box_camera, const Eigen::Vector3d& h
 }
 
 /// Levenberg-Marquardt on `residuals(pose)` (whitened) from `start` (numeric Jacobian in the
-/// pose delta of scene/analysis/pose_delta.hpp), at most 20 steps.
+/// pose delta of scene/analysis/pose_delta.hpp), at most 10 steps, until a step lowers the
+/// cost by less than 1e-7 of it.
 template <typename Residuals>
 Pose dense_levenberg_marquardt(const Residuals& residuals, const Pose& start) {
   Pose x = start;
   Eigen::VectorXd r = residuals(x);
   if (r.size() < 6 || !r.allFinite()) return x;
   double cost = r.squaredNorm(), lambda = 1e-3;
-  for (int it = 0; it < 20; ++it) {
+  for (int it = 0; it < 10; ++it) {
     Eigen::MatrixXd J(r.size(), 6);
     for (int a = 0; a < 6; ++a) {
       PoseDelta d = PoseDelta::Zero();
@@ -133,10 +134,10 @@ Pose dense_levenberg_marquardt(const Residuals& residuals, const Pose& start) {
       const double cn = rn.allFinite() ? rn.squaredNorm() : HUGE_VAL;
       if (cn < cost) {
         improved = true;
-        const bool converged = cost - cn < 1e-10 * (1 + cost);
+        const bool converged = cost - cn < 1e-7 * (1 + cost);
         x = next, r = rn, cost = cn;
         lambda = std::max(1e-9, lambda / 10);
-        if (converged) it = 20;
+        if (converged) it = 10;
       } else {
         lambda *= 10;
       }
