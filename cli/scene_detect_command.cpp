@@ -181,6 +181,17 @@ void add_scene_detect_command(CLI::App& scene_app, Runner& run) {
                   "Guided matching: descriptor distance at most this times the distance to the "
                   "nearest database descriptor")
       ->capture_default_str();
+  cmd->add_option("--knn-candidates", o.knn_candidates,
+                  "Also match a 3D point to every face point among the first N database "
+                  "neighbours of its left or right keypoint (0: ratio test only)")
+      ->capture_default_str();
+  cmd->add_option("--knn-factor", o.knn_factor,
+                  "Such neighbours are at most this times the nearest one's descriptor distance")
+      ->capture_default_str();
+  cmd->add_option("--max-see-through-stereo", o.max_see_through_stereo,
+                  "Stereo: drop a hypothesis when more than this fraction of the stereo points "
+                  "seen through its box lie 2 cm behind it (1: off)")
+      ->capture_default_str();
   cmd->add_option("--inlier-m", o.inlier_m, "Inlier distance of a match to a pose, metres")
       ->capture_default_str();
   cmd->add_option("--ratio", o.db_ratio, "Lowe's ratio for database matches")

@@ -123,6 +123,8 @@ int run_model(ModelArgs& a) {
         "--name with --half-extents and --face/--procedural");
   if (!(a.px_per_mm > 0 && a.px_per_mm <= 20)) return error("--px-per-mm: expected 0 < r <= 20");
   if (a.options.max_keypoints_per_face < 1) return error("--max-keypoints: expected >= 1");
+  if (!(a.options.sift_contrast > 0 && a.options.sift_contrast < 1))
+    return error("--sift-contrast: expected 0 < c < 1");
   a.options.px_per_m = a.px_per_mm * 1000.0;
   std::vector<ObjectSpec> specs;
   try {
@@ -208,6 +210,9 @@ void add_scene_model_command(CLI::App& scene_app, Runner& run) {
                   "Seed of procedural textures for the faces without an image");
   cmd->add_option("--max-keypoints", a->options.max_keypoints_per_face,
                   "Keypoints kept per face, the strongest")
+      ->capture_default_str();
+  cmd->add_option("--sift-contrast", a->options.sift_contrast,
+                  "SIFT's contrast threshold in the face views (lower: more keypoints)")
       ->capture_default_str();
   cmd->add_option("--px-per-mm", a->px_per_mm, "Resolution of procedural textures")
       ->capture_default_str();

@@ -220,6 +220,7 @@ def main():
     ap.add_argument("--min-visible", type=float, default=0.3)
     ap.add_argument("--synth", default="", help="extra `scene synth` options")
     ap.add_argument("--detect", default="", help="extra `scene detect` options")
+    ap.add_argument("--model", default="", help="extra `scene model` options (the database)")
     ap.add_argument("--eval", action="store_true", help="end to end: label and `scene eval`")
     ap.add_argument("--twins", action="store_true",
                     help="add to each scene a second box with the textures of one on the table")
@@ -255,7 +256,7 @@ def main():
         out = os.path.join(work, name + ".detected.scene.json")
         rng = random.Random(a.seed * 7919 + i)
         run([ksmc, "scene", "model", "--from-scene", sp, "--procedural", str(a.seed * 1000 + i),
-             "-o", db])
+             "-o", db] + a.model.split())
         render_scene = sp
         if a.twins:
             # The same texture on two boxes: a second box like one on the table, elsewhere on

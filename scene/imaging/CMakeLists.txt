@@ -16,6 +16,8 @@ add_library(ksmc_scene_imaging STATIC
   stereo_match.cpp
   pose_hypotheses.cpp
   guided_match.cpp
+  db_neighbours.cpp
+  free_space.cpp
   table_plane.cpp
   detect.cpp
   detect_scene.cpp

@@ -32,14 +32,15 @@ Features sift_features(const cv::Mat& bgr, const DetectOptions& options) {
 /// (-1, -1); `nearest` (when given) gets every query's nearest neighbour. The database holds each
 /// face point from several views, so the second neighbour for the ratio test is the nearest one of
 /// another object or more than 5 mm from the first.
-std::vector<std::pair<int, int>> match_database(const cv::Mat& query, const ObjectDb& db,
-                                                const std::vector<std::pair<int, int>>& owner,
-                                                cv::flann::Index& index, double ratio,
-                                                std::vector<std::pair<int, int>>* nearest = nullptr,
-                                                std::vector<float>* nearest_sq = nullptr) {
+std::vector<std::pair<int, int>> match_database(
+    const cv::Mat& query, const ObjectDb& db, const std::vector<std::pair<int, int>>& owner,
+    cv::flann::Index& index, double ratio, std::vector<std::pair<int, int>>* nearest = nullptr,
+    std::vector<float>* nearest_sq = nullptr,
+    std::vector<std::vector<DbNeighbour>>* knn = nullptr) {
   std::vector<std::pair<int, int>> out(static_cast<std::size_t>(query.rows), {-1, -1});
   if (nearest != nullptr) nearest->assign(out.size(), {-1, -1});
   if (nearest_sq != nullptr) nearest_sq->assign(out.size(), 0.0F);
+  if (knn != nullptr) knn->assign(out.size(), {});
   if (query.empty() || owner.size() < 2) return out;
   constexpr int kNeighbours = 12;
   const int k = std::min<int>(kNeighbours, static_cast<int>(owner.size()));
@@ -49,6 +50,11 @@ std::vector<std::pair<int, int>> match_database(const cv::Mat& query, const Obje
     const auto best = owner[static_cast<std::size_t>(idx.at<int>(i, 0))];
     if (nearest != nullptr) (*nearest)[static_cast<std::size_t>(i)] = best;
     if (nearest_sq != nullptr) (*nearest_sq)[static_cast<std::size_t>(i)] = dist.at<float>(i, 0);
+    if (knn != nullptr)
+      for (int j = 0; j < k && idx.at<int>(i, j) >= 0; ++j) {
+        const auto nb = owner[static_cast<std::size_t>(idx.at<int>(i, j))];
+        (*knn)[static_cast<std::size_t>(i)].push_back({nb.first, nb.second, dist.at<float>(i, j)});
+      }
     const Eigen::Vector3d p = db.objects[static_cast<std::size_t>(best.first)].point(best.second);
     float second = -1;  // squared L2, as FLANN gives it
     for (int j = 1; j < k && second < 0; ++j) {
@@ -70,9 +76,7 @@ std::vector<std::pair<int, int>> match_database(const cv::Mat& query, const Obje
 
 /// True when two database matches are the same face point (one object, within 5 mm).
 bool same_point(const ObjectDb& db, const std::pair<int, int>& a, const std::pair<int, int>& b) {
-  if (a.first < 0 || a.first != b.first) return false;
-  const DbObject& o = db.objects[static_cast<std::size_t>(a.first)];
-  return (o.point(a.second) - o.point(b.second)).norm() <= 0.005;
+  return same_db_point(db, a.first, a.second, b.first, b.second);
 }
 
 /// The measured depth at a keypoint: the median of the valid depths in its 3 x 3 neighbourhood
@@ -92,6 +96,18 @@ double depth_at(const cv::Mat& depth, const cv::Point2f& p, double scale) {
 Eigen::Vector3d back_project(const Camera& cam, const cv::Point2f& p, double z) {
   const Eigen::Vector3d ray = cam.K.inverse() * Eigen::Vector3d(p.x, p.y, 1.0);
   return cam.T_sensor_camera * (ray * z);
+}
+
+/// RGB-D: the back-projected points of every 8th pixel of the depth image (with a depth).
+std::vector<Eigen::Vector3d> depth_points(const DetectInput& input, const DetectOptions& options) {
+  std::vector<Eigen::Vector3d> pts;
+  const Camera& cam = input.rig.camera_at(0);
+  for (int y = 4; y < input.depth.rows; y += 8)
+    for (int x = 4; x < input.depth.cols; x += 8) {
+      const double z = input.depth.at<std::uint16_t>(y, x) * options.depth_scale;
+      if (z > 0) pts.push_back(back_project(cam, cv::Point2f(x, y), z));
+    }
+  return pts;
 }
 
 bool inside_any(const Eigen::Vector3d& p, const std::vector<DetectedObject>& objects,
@@ -177,10 +193,15 @@ std::string DetectOptions::validate() const {
   if (!(sift_contrast > 0 && sift_contrast < 1)) return "sift_contrast: expected 0 < c < 1";
   if (!(min_score >= 0 && min_score <= 1)) return "min_score: expected 0..1";
   if (!(max_see_through >= 0 && max_see_through <= 1)) return "max_see_through: expected 0..1";
+  if (!(max_see_through_stereo >= 0 && max_see_through_stereo <= 1))
+    return "max_see_through_stereo (--max-see-through-stereo): expected 0..1";
   if (seed_inliers < 3) return "seed_inliers: expected at least 3";
   if (!(guided_factor >= 1)) return "guided_factor: expected at least 1";
   if (!(depth_scale > 0)) return "depth_scale: expected a positive number";
   if (max_hypotheses < 1) return "max_hypotheses: expected at least 1";
+  if (knn_candidates < 0 || knn_candidates > 12)
+    return "knn_candidates (--knn-candidates): expected 0..12";
+  if (!(knn_factor >= 1 && knn_factor <= 4)) return "knn_factor (--knn-factor): expected 1..4";
   return {};
 }
 
@@ -271,8 +292,12 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
     }
     std::vector<std::pair<int, int>> nl, nr;
     std::vector<float> dl, dr;
-    const auto ml = match_database(ql, db, owner, index, options.db_ratio, &nl, &dl);
-    const auto mr = match_database(qr, db, owner, index, options.db_ratio, &nr, &dr);
+    std::vector<std::vector<DbNeighbour>> kl, kr;
+    const bool knn = options.knn_candidates > 0;
+    const auto ml =
+        match_database(ql, db, owner, index, options.db_ratio, &nl, &dl, knn ? &kl : nullptr);
+    const auto mr =
+        match_database(qr, db, owner, index, options.db_ratio, &nr, &dr, knn ? &kr : nullptr);
     const std::vector<Eigen::Vector3d> X = triangulate(input.rig, pl, pr);
     for (std::size_t k = 0; k < X.size(); ++k) {
       if (!(X[k].z() > 0 && X[k].z() < 10)) continue;
@@ -282,20 +307,37 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
       // ratio test).
       const bool left_ok = ml[k].first >= 0, right_ok = mr[k].first >= 0;
       if (left_ok) ++det.object_stats[static_cast<std::size_t>(ml[k].first)].left_matches;
-      if ((left_ok || right_ok) && same_point(db, nl[k], nr[k])) {
+      const bool ratio_ok = (left_ok || right_ok) && same_point(db, nl[k], nr[k]);
+      if (ratio_ok) {
         det.correspondences.push_back({nl[k].first, nl[k].second, X[k], det.stereo_matches[k].first,
                                        det.stereo_matches[k].second, 0.0});
+      }
+      if (!knn) continue;
+      // Candidates beyond the ratio test: face points near either keypoint's descriptor.
+      for (const auto& [o, p] :
+           near_neighbours(db, {&kl[k], &kr[k]}, options.knn_candidates, options.knn_factor)) {
+        if (ratio_ok && same_db_point(db, o, p, nl[k].first, nl[k].second)) continue;
+        det.correspondences.push_back(
+            {o, p, X[k], det.stereo_matches[k].first, det.stereo_matches[k].second, 0.0});
       }
     }
   } else {
     const Camera& cam = input.rig.camera_at(0);
     std::vector<float> d0;
-    const auto m =
-        match_database(f[0].descriptors, db, owner, index, options.db_ratio, nullptr, &d0);
+    std::vector<std::vector<DbNeighbour>> k0;
+    const bool knn = options.knn_candidates > 0;
+    const auto m = match_database(f[0].descriptors, db, owner, index, options.db_ratio, nullptr,
+                                  &d0, knn ? &k0 : nullptr);
     for (std::size_t k = 0; k < m.size(); ++k) {
       const cv::Point2f p = f[0].keypoints[k].pt;
       const double z = depth_at(input.depth, p, options.depth_scale);
       if (z > 0) candidates.push_back({back_project(cam, p, z), static_cast<int>(k), -1, z, d0[k]});
+      if (knn && z > 0)
+        for (const auto& [o, pt] :
+             near_neighbours(db, {&k0[k]}, options.knn_candidates, options.knn_factor))
+          if (m[k].first < 0 || !same_db_point(db, o, pt, m[k].first, m[k].second))
+            det.correspondences.push_back(
+                {o, pt, back_project(cam, p, z), static_cast<int>(k), -1, z});
       if (m[k].first < 0) continue;
       ++det.object_stats[static_cast<std::size_t>(m[k].first)].left_matches;
       if (!(z > 0)) continue;
@@ -309,6 +351,18 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
   const std::size_t ratio_matches = det.correspondences.size();
   for (std::size_t k = 0; k < ratio_matches; ++k)
     ++det.object_stats[static_cast<std::size_t>(det.correspondences[k].db_object)].correspondences;
+  // The stereo points and the left camera's centre, for the free-space check.
+  std::vector<Eigen::Vector3d> points3d;
+  if (input.stereo())
+    for (const auto& c : candidates) points3d.push_back(c.sensor);
+  // A first table plane from every 3D point: an object stands on or above it, so a hypothesis
+  // whose box centre is below it (a box pose through the table cloth's spots) is not there.
+  PlaneFit first_table;
+  if (options.table_check)
+    first_table =
+        fit_table_plane(input.stereo() ? points3d : depth_points(input, options), options);
+  const Pose table_from_sensor = first_table.T_sensor_table.inverse();
+  const Eigen::Vector3d eye = input.rig.camera_at(0).T_sensor_camera.translation();
   DetectOptions seed_options = options;
   seed_options.min_inliers = std::min(options.seed_inliers, options.min_inliers);
   // Steps 3-9: per database object, hypotheses from triples, clustered and refined.
@@ -359,6 +413,15 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
              c.sensor_from_object.translation())
                 .norm() < obj.half_extents.norm())
           home = &d;
+      if (first_table.found && (table_from_sensor * c.sensor_from_object.translation()).z() < 0)
+        continue;
+      // Stereo: a box through which the left camera sees stereo points is not there.
+      if (input.stereo() && options.max_see_through_stereo < 1) {
+        int hits = 0;
+        const double through =
+            see_through_points(c.sensor_from_object, obj.half_extents, eye, points3d, 0.02, &hits);
+        if (hits >= 4 && through > options.max_see_through_stereo) continue;
+      }
       // RGB-D: a box through which the depth image sees is not there.
       if (!input.stereo() &&
           see_through_fraction(c.sensor_from_object, obj.half_extents, input.rig.camera_at(0),
@@ -400,14 +463,8 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
     for (const auto& p : triangulate(input.rig, pl, pr))
       if (p.z() > 0 && p.z() < 10 && !inside_any(p, det.objects, db, 0.01)) pts.push_back(p);
   } else {
-    const Camera& cam = input.rig.camera_at(0);
-    for (int y = 4; y < input.depth.rows; y += 8)
-      for (int x = 4; x < input.depth.cols; x += 8) {
-        const double z = input.depth.at<std::uint16_t>(y, x) * options.depth_scale;
-        if (!(z > 0)) continue;
-        const Eigen::Vector3d p = back_project(cam, cv::Point2f(x, y), z);
-        if (!inside_any(p, det.objects, db, 0.01)) pts.push_back(p);
-      }
+    for (const auto& p : depth_points(input, options))
+      if (!inside_any(p, det.objects, db, 0.01)) pts.push_back(p);
   }
   const PlaneFit plane = fit_table_plane(pts, options);
   det.table_points = static_cast<int>(pts.size());

@@ -43,7 +43,19 @@ struct DetectOptions {
   /// RGB-D: a hypothesis is dropped when the depth image sees more than 2 cm behind more than
   /// this fraction of the points of its box's faces that face the camera (free space).
   double max_see_through = 0.25;
+  /// Stereo: a hypothesis is dropped when more than this fraction of the stereo points whose
+  /// left viewing ray enters its box lie more than 2 cm behind the box's front (free space;
+  /// at least 4 such rays; 1: off).
+  double max_see_through_stereo = 0.25;
+  /// Drop hypotheses whose box centre is below a first fit of the table plane (every 3D point).
+  bool table_check = true;
   int seed_inliers = 4;  ///< a cluster needs this many to be tried by guided matching
+  /// Besides the ratio-test matches, a 3D point is a candidate match of every face point among
+  /// the first `knn_candidates` database neighbours of its left or its right keypoint (RGB-D: its
+  /// keypoint), at most `knn_factor` times that keypoint's nearest one's descriptor distance
+  /// (0: ratio-test matches only).
+  int knn_candidates = 3;
+  double knn_factor = 1.2;
   /// Guided matching: a 3D point that a pose puts on a database point of the object matches it
   /// when their descriptor distance is at most this factor times the point's distance to its
   /// nearest neighbour in the whole database.
@@ -131,6 +143,24 @@ struct Detection {
 
 // --- the steps (stereo_match.cpp, pose_hypotheses.cpp, table_plane.cpp), for the tests
 
+/// A database neighbour of an image descriptor: object, point, squared descriptor distance.
+struct DbNeighbour {
+  int object = -1, point = -1;
+  float dist_sq = 0;
+};
+
+/// True when two database points are one face point (the same object, within 5 mm; the
+/// database holds a face point from several views).
+[[nodiscard]] bool same_db_point(const ObjectDb& db, int object_a, int point_a, int object_b,
+                                 int point_b);
+
+/// The database points (object, point) among the first `k` neighbours of each list (nearest
+/// first) that are at most `factor` times that list's nearest one's descriptor distance, one per
+/// face point (db_neighbours.cpp), in the order of the lists.
+[[nodiscard]] std::vector<std::pair<int, int>> near_neighbours(
+    const ObjectDb& db, const std::vector<const std::vector<DbNeighbour>*>& lists, int k,
+    double factor);
+
 /// Mutual best matches between left and right descriptors among pairs whose undistorted pixels
 /// lie within options.epipolar_px of each other's epipolar lines, with the ratio test.
 [[nodiscard]] std::vector<std::pair<int, int>> stereo_matches(
@@ -163,6 +193,17 @@ struct Detection {
                                               double tol, const DetectOptions& options,
                                               std::vector<Correspondence>& all,
                                               int* on_surface = nullptr);
+
+/// Stereo free-space check (free_space.cpp): of the sensor-frame `points` whose ray from `eye`
+/// (the camera centre, sensor frame) enters the box at `sensor_from_object`, the fraction that
+/// lie more than `behind_m` beyond the box's front surface (the camera sees through the box
+/// there), among those not more than `behind_m` in front of it (occluders say nothing); 0 when
+/// no such point. `hits` (when given) gets the number of such points.
+[[nodiscard]] double see_through_points(const Pose& sensor_from_object,
+                                        const Eigen::Vector3d& half_extents,
+                                        const Eigen::Vector3d& eye,
+                                        const std::vector<Eigen::Vector3d>& points, double behind_m,
+                                        int* hits = nullptr);
 
 /// Rigid transform (Umeyama, no scale) taking model points onto sensor points (3 x N each).
 [[nodiscard]] Pose rigid_fit(const Eigen::Matrix3Xd& model, const Eigen::Matrix3Xd& sensor);

@@ -46,7 +46,7 @@ DbObject make_db_object(const std::string& name, const std::string& cls,
   o.name = name;
   o.cls = cls;
   o.half_extents = half_extents;
-  auto sift = cv::SIFT::create();
+  auto sift = cv::SIFT::create(0, 3, options.sift_contrast);
   std::vector<float> pts;
   std::vector<int> faces;
   cv::Mat descriptors;

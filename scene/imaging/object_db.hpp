@@ -41,8 +41,11 @@ struct ObjectDb {
 
 struct ModelOptions {
   /// Keypoints kept per face and view (object_db.cpp kDbViews: five views of each face, as it
-  /// is, smaller and oblique), the strongest (SIFT response) first (default 150).
-  int max_keypoints_per_face = 150;
+  /// is, smaller and oblique), the strongest (SIFT response) first (default 300).
+  int max_keypoints_per_face = 300;
+  /// SIFT's contrast threshold in the face views (the detector's default, not OpenCV's 0.04:
+  /// the image's shaded faces show keypoints of lower contrast, which the database needs too).
+  double sift_contrast = 0.02;
   /// Procedural textures' resolution, pixels per metre (default 1000: 1 px/mm, about twice
   /// what a 640 x 480 camera with f = 525 px sees from 1 m).
   double px_per_m = 1000.0;
