@@ -26,6 +26,7 @@ struct DetectArgs {
   std::vector<std::string> images;
   bool table_from_calib = false;
   bool timing = false;
+  bool no_table_check = false;
   scene::DetectOptions options;
 };
 
@@ -43,6 +44,7 @@ int run_detect(DetectArgs& a) {
     print_error(kDetect, e);
     return kBadInput;
   };
+  a.options.table_check = !a.no_table_check;
   if (auto bad = a.options.validate(); !bad.empty()) return error("invalid option: " + bad);
   for (const auto* p : {&a.calib, &a.db})
     if (auto bad = unreadable_file(*p); !bad.empty()) return error(bad);
@@ -188,6 +190,8 @@ void add_scene_detect_command(CLI::App& scene_app, Runner& run) {
   cmd->add_option("--knn-factor", o.knn_factor,
                   "Such neighbours are at most this times the nearest one's descriptor distance")
       ->capture_default_str();
+  cmd->add_flag("--no-table-check", a->no_table_check,
+                "Keep hypotheses whose box centre is below a first fit of the table plane");
   cmd->add_option("--max-see-through-stereo", o.max_see_through_stereo,
                   "Stereo: drop a hypothesis when more than this fraction of the stereo points "
                   "seen through its box lie 2 cm behind it (1: off)")
