@@ -28,6 +28,7 @@ struct DetectArgs {
   bool table_from_calib = false;
   bool timing = false;
   std::string final_refine = "dense";
+  bool no_table_check = false;
   scene::DetectOptions options;
 };
 
@@ -45,6 +46,7 @@ int run_detect(DetectArgs& a) {
     print_error(kDetect, e);
     return kBadInput;
   };
+  a.options.table_check = !a.no_table_check;
   if (auto bad = a.options.validate(); !bad.empty()) return error("invalid option: " + bad);
   if (a.final_refine != "dense" && a.final_refine != "keypoints")
     return error(
@@ -193,6 +195,19 @@ void add_scene_detect_command(CLI::App& scene_app, Runner& run) {
   cmd->add_option("--guided-factor", o.guided_factor,
                   "Guided matching: descriptor distance at most this times the distance to the "
                   "nearest database descriptor")
+      ->capture_default_str();
+  cmd->add_option("--knn-candidates", o.knn_candidates,
+                  "Also match a 3D point to every face point among the first N database "
+                  "neighbours of its left or right keypoint (0: ratio test only)")
+      ->capture_default_str();
+  cmd->add_option("--knn-factor", o.knn_factor,
+                  "Such neighbours are at most this times the nearest one's descriptor distance")
+      ->capture_default_str();
+  cmd->add_flag("--no-table-check", a->no_table_check,
+                "Keep hypotheses whose box centre is below a first fit of the table plane");
+  cmd->add_option("--max-see-through-stereo", o.max_see_through_stereo,
+                  "Stereo: drop a hypothesis when more than this fraction of the stereo points "
+                  "seen through its box lie 2 cm behind it (1: off)")
       ->capture_default_str();
   cmd->add_option("--inlier-m", o.inlier_m, "Inlier distance of a match to a pose, metres")
       ->capture_default_str();
