@@ -53,8 +53,9 @@ struct DetectOptions {
   /// Besides the ratio-test matches, a 3D point is a candidate match of every face point among
   /// the first `knn_candidates` database neighbours of its left or its right keypoint (RGB-D: its
   /// keypoint), at most `knn_factor` times that keypoint's nearest one's descriptor distance
-  /// (0: ratio-test matches only).
-  int knn_candidates = 3;
+  /// (0: ratio-test matches only, the default: with 3 the recall rose 1-4 points but the wrong
+  /// detections and the end-to-end mistakes rose too; docs/scene-detect.md "Results").
+  int knn_candidates = 0;
   double knn_factor = 1.2;
   /// Guided matching: a 3D point that a pose puts on a database point of the object matches it
   /// when their descriptor distance is at most this factor times the point's distance to its
