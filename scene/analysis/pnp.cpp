@@ -7,56 +7,11 @@
 #include <random>
 
 #include "scene/analysis/pose_delta.hpp"
+#include "scene/analysis/pose_fit.hpp"
 #include "scene/model/camera.hpp"
 
 namespace ksmc::scene {
 namespace {
-
-/// Levenberg-Marquardt on `residuals(pose)` (whitened, so the cost is their squared norm) from
-/// `start`, at most 30 steps; `lambda` is the damping, carried between calls. Returns the last
-/// pose that lowered the cost (`start` when none did or the residuals are not finite).
-template <typename Residuals>
-Pose levenberg_marquardt(const Residuals& residuals, const Pose& start, double& lambda) {
-  Pose x = start;
-  Eigen::VectorXd r = residuals(x);
-  if (r.size() < 6 || !r.allFinite()) return x;
-  double cost = r.squaredNorm();
-  for (int it = 0; it < 30; ++it) {
-    Eigen::MatrixXd J(r.size(), 6);
-    for (int a = 0; a < 6; ++a) {
-      PoseDelta d = PoseDelta::Zero();
-      const double h = a < 3 ? 1e-6 : 1e-7;
-      d(a) = h;
-      J.col(a) = (residuals(apply_pose_delta(x, d)) - r) / h;
-    }
-    if (!J.allFinite()) return x;
-    const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
-    const PoseDelta g = J.transpose() * r;
-    bool improved = false;
-    for (int tries = 0; tries < 8 && !improved; ++tries) {
-      Eigen::Matrix<double, 6, 6> A = JtJ;
-      A.diagonal() *= 1 + lambda;
-      const PoseDelta step = -A.ldlt().solve(g);
-      if (!step.allFinite()) return x;
-      const Pose next = apply_pose_delta(x, step);
-      const Eigen::VectorXd rn = residuals(next);
-      const double cn = rn.allFinite() ? rn.squaredNorm() : HUGE_VAL;
-      if (cn < cost) {
-        improved = true;
-        const bool converged = cost - cn < 1e-12 * (1 + cost);
-        x = next;
-        r = rn;
-        cost = cn;
-        lambda = std::max(1e-9, lambda / 10);
-        if (converged) it = 30;
-      } else {
-        lambda *= 10;
-      }
-    }
-    if (!improved) break;
-  }
-  return x;
-}
 
 /// The keypoints of object i that camera c sees.
 struct CameraPoints {
@@ -111,7 +66,7 @@ std::optional<Pose> camera_fit(const Scene& scene, std::size_t i, std::size_t c,
   };
   double lambda = 1e-3;
   if (!ransac) {
-    const Pose p = levenberg_marquardt(residuals_of({}), guess_table, lambda);
+    const Pose p = fit_pose(residuals_of({}), guess_table, lambda);
     return p.matrix().allFinite() ? std::optional<Pose>(p) : std::nullopt;
   }
   const double threshold = std::max(3.0, 4 * std::max(cam.sigma_x_px, cam.sigma_y_px));
@@ -135,8 +90,7 @@ std::optional<Pose> camera_fit(const Scene& scene, std::size_t i, std::size_t c,
       if (std::find(sample.begin(), sample.end(), k) == sample.end()) sample.push_back(k);
     }
     double lam = 1e-3;
-    std::vector<Eigen::Index> in =
-        inliers_of(levenberg_marquardt(residuals_of(sample), guess_table, lam));
+    std::vector<Eigen::Index> in = inliers_of(fit_pose(residuals_of(sample), guess_table, lam));
     if (in.size() <= best.size()) continue;
     best = std::move(in);
     const double w = static_cast<double>(best.size()) / static_cast<double>(n);
@@ -145,7 +99,7 @@ std::optional<Pose> camera_fit(const Scene& scene, std::size_t i, std::size_t c,
     needed = std::min(needed, static_cast<int>(std::ceil(std::log(0.01) / std::log(miss))));
   }
   if (best.size() < 4) return std::nullopt;
-  const Pose p = levenberg_marquardt(residuals_of(best), guess_table, lambda);
+  const Pose p = fit_pose(residuals_of(best), guess_table, lambda);
   return p.matrix().allFinite() ? std::optional<Pose>(p) : std::nullopt;
 }
 
@@ -220,8 +174,7 @@ Pose refine_pose(const Likelihood& lik, std::size_t i, const Pose& start) {
     const Eigen::VectorXd* wp = robust ? &w : nullptr;
     const Eigen::VectorXd r = lik.whitened_residuals(i, x, wp);
     if (r.size() < 6 || !r.allFinite()) return x;
-    x = levenberg_marquardt([&](const Pose& p) { return lik.whitened_residuals(i, p, wp); }, x,
-                            lambda);
+    x = fit_pose([&](const Pose& p) { return lik.whitened_residuals(i, p, wp); }, x, lambda);
   }
   return x;
 }

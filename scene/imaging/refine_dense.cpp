@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "scene/analysis/pose_delta.hpp"
+#include "scene/analysis/pose_fit.hpp"
 #include "scene/model/camera.hpp"
 
 namespace ksmc::scene {
@@ -101,50 +102,6 @@ Eigen::Vector3d on_face_plane(const Pose& T_box_camera, const Eigen::Vector3d& h
   const Eigen::Vector3d o = T_box_camera.translation(), d = T_box_camera.linear() * ray;
   if (std::abs(d[a]) < 1e-12) return Eigen::Vector3d::Constant(std::nan(""));
   return ((s * h[a] - o[a]) / d[a]) * ray;
-}
-
-/// Levenberg-Marquardt on `residuals(pose)` (whitened) from `start` (numeric Jacobian in the
-/// pose delta of scene/analysis/pose_delta.hpp), at most 10 steps, until a step lowers the
-/// cost by less than 1e-7 of it.
-template <typename Residuals>
-Pose dense_levenberg_marquardt(const Residuals& residuals, const Pose& start) {
-  Pose x = start;
-  Eigen::VectorXd r = residuals(x);
-  if (r.size() < 6 || !r.allFinite()) return x;
-  double cost = r.squaredNorm(), lambda = 1e-3;
-  for (int it = 0; it < 10; ++it) {
-    Eigen::MatrixXd J(r.size(), 6);
-    for (int a = 0; a < 6; ++a) {
-      PoseDelta d = PoseDelta::Zero();
-      const double h = a < 3 ? 1e-6 : 1e-7;
-      d(a) = h;
-      J.col(a) = (residuals(apply_pose_delta(x, d)) - r) / h;
-    }
-    if (!J.allFinite()) return x;
-    const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
-    const PoseDelta g = J.transpose() * r;
-    bool improved = false;
-    for (int tries = 0; tries < 8 && !improved; ++tries) {
-      Eigen::Matrix<double, 6, 6> A = JtJ;
-      A.diagonal() *= 1 + lambda;
-      const PoseDelta step = -A.ldlt().solve(g);
-      if (!step.allFinite()) return x;
-      const Pose next = apply_pose_delta(x, step);
-      const Eigen::VectorXd rn = residuals(next);
-      const double cn = rn.allFinite() ? rn.squaredNorm() : HUGE_VAL;
-      if (cn < cost) {
-        improved = true;
-        const bool converged = cost - cn < 1e-7 * (1 + cost);
-        x = next, r = rn, cost = cn;
-        lambda = std::max(1e-9, lambda / 10);
-        if (converged) it = 10;
-      } else {
-        lambda *= 10;
-      }
-    }
-    if (!improved) break;
-  }
-  return x;
 }
 
 }  // namespace
@@ -338,7 +295,9 @@ Pose DenseRefiner::refine(const Scene& scene, const Likelihood& likelihood, std:
       }
       return r;
     };
-    x = dense_levenberg_marquardt(residuals, x);
+    // At most 10 steps, until a step lowers the cost by less than 1e-7 of it.
+    double lambda = 1e-3;
+    x = fit_pose(residuals, x, lambda, {10, 1e-7});
   }
   if (stats != nullptr) stats->samples = used;
   return x;
