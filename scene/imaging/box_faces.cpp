@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ksmc::scene {
 
@@ -37,6 +38,31 @@ Eigen::Vector3d face_point(const FaceFrame& f, double x, double y, int width, in
 std::array<int, 2> face_texture_size(const FaceFrame& f, double px_per_m) {
   return {std::max(8, static_cast<int>(std::lround(2 * f.half_u * px_per_m))),
           std::max(8, static_cast<int>(std::lround(2 * f.half_v * px_per_m)))};
+}
+
+bool ray_box_entry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& h,
+                   double& t, int& face) {
+  double t_near = -std::numeric_limits<double>::infinity();
+  double t_far = std::numeric_limits<double>::infinity();
+  int axis = -1;
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-12) {
+      if (std::abs(o[a]) > h[a]) return false;
+      continue;
+    }
+    double t1 = (-h[a] - o[a]) / d[a], t2 = (h[a] - o[a]) / d[a];
+    if (t1 > t2) std::swap(t1, t2);
+    if (t1 > t_near) {
+      t_near = t1;
+      axis = a;
+    }
+    t_far = std::min(t_far, t2);
+    if (t_near > t_far) return false;
+  }
+  if (axis < 0 || t_near <= 1e-9) return false;  // inside the box, or behind the ray's start
+  t = t_near;
+  face = 2 * axis + (d[axis] < 0 ? 0 : 1);  // moving towards -axis enters the + face
+  return true;
 }
 
 }  // namespace ksmc::scene

@@ -34,6 +34,12 @@ struct FaceFrame {
 [[nodiscard]] Eigen::Vector3d face_point(const FaceFrame& f, double x, double y, int width,
                                          int height);
 
+/// Slab test of the ray o + t d (box frame, d need not be unit) against a box of half extents h
+/// centred at the origin: the entry distance t (in units of d) and the entered face (0..5 as
+/// above). False when the ray misses the box, starts inside it, or the box lies behind it.
+[[nodiscard]] bool ray_box_entry(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                 const Eigen::Vector3d& h, double& t, int& face);
+
 /// The texture size for a face at `px_per_m` (at least 8 x 8 pixels).
 [[nodiscard]] std::array<int, 2> face_texture_size(const FaceFrame& f, double px_per_m);
 

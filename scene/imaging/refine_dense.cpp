@@ -10,6 +10,7 @@
 
 #include "scene/analysis/pose_delta.hpp"
 #include "scene/analysis/pose_fit.hpp"
+#include "scene/imaging/box_faces.hpp"
 #include "scene/model/camera.hpp"
 
 namespace ksmc::scene {
@@ -24,30 +25,6 @@ struct DenseSample {
   double sigma = 1;                                 ///< of the residual (grey levels or metres)
   double weight = 1;                                ///< robust weight of the round
 };
-
-/// Slab test of ray o + t d (box frame) against a box of half extents h: entry distance and
-/// entered face (0..5 = +x, -x, +y, -y, +z, -z). False when it misses or starts inside.
-bool dense_ray_box(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& h,
-                   double& t, int& face) {
-  double t_near = -std::numeric_limits<double>::infinity();
-  double t_far = std::numeric_limits<double>::infinity();
-  int axis = -1;
-  for (int a = 0; a < 3; ++a) {
-    if (std::abs(d[a]) < 1e-12) {
-      if (std::abs(o[a]) > h[a]) return false;
-      continue;
-    }
-    double t1 = (-h[a] - o[a]) / d[a], t2 = (h[a] - o[a]) / d[a];
-    if (t1 > t2) std::swap(t1, t2);
-    if (t1 > t_near) t_near = t1, axis = a;
-    t_far = std::min(t_far, t2);
-    if (t_near > t_far) return false;
-  }
-  if (axis < 0 || t_near <= 1e-9) return false;
-  t = t_near;
-  face = 2 * axis + (d[axis] < 0 ? 0 : 1);
-  return true;
-}
 
 /// Bilinear grey value at (x, y) (pixel centres at integers); NaN outside the image.
 double dense_bilinear(const cv::Mat& img, double x, double y) {
@@ -88,7 +65,7 @@ std::vector<Eigen::Vector3d> pixel_rays(const Camera& cam, const std::vector<cv:
 int first_face(const Pose& T_box_camera, const Eigen::Vector3d& h, const Eigen::Vector3d& ray,
                double& t) {
   int face = -1;
-  if (!dense_ray_box(T_box_camera.translation(), T_box_camera.linear() * ray, h, t, face))
+  if (!ray_box_entry(T_box_camera.translation(), T_box_camera.linear() * ray, h, t, face))
     return -1;
   return face;
 }

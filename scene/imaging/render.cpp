@@ -29,31 +29,9 @@ struct Hit {
   int face = -1;
 };
 
-/// Slab test: the entry distance t (ray o + t d, camera-frame z = t) and the entered face.
+/// The entry distance t (ray o + t d, camera-frame z = t) and the entered face.
 bool intersect(const RayBox& b, const Eigen::Vector3d& d_cam, double& t, int& face) {
-  const Eigen::Vector3d d = b.dir_from_camera * d_cam;
-  double t_near = -std::numeric_limits<double>::infinity();
-  double t_far = std::numeric_limits<double>::infinity();
-  int near_axis = -1;
-  for (int i = 0; i < 3; ++i) {
-    const double o = b.origin[i], h = b.half[i];
-    if (std::abs(d[i]) < 1e-12) {
-      if (std::abs(o) > h) return false;
-      continue;
-    }
-    double t1 = (-h - o) / d[i], t2 = (h - o) / d[i];
-    if (t1 > t2) std::swap(t1, t2);
-    if (t1 > t_near) {
-      t_near = t1;
-      near_axis = i;
-    }
-    t_far = std::min(t_far, t2);
-    if (t_near > t_far) return false;
-  }
-  if (near_axis < 0 || t_near <= 1e-9) return false;  // inside the box, or behind the camera
-  t = t_near;
-  face = 2 * near_axis + (d[near_axis] < 0 ? 0 : 1);  // moving towards -axis enters the + face
-  return true;
+  return ray_box_entry(b.origin, b.dir_from_camera * d_cam, b.half, t, face);
 }
 
 /// Where a sub-pixel samples its texture: texture id and coordinates.
