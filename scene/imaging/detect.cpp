@@ -352,15 +352,18 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
   for (std::size_t k = 0; k < ratio_matches; ++k)
     ++det.object_stats[static_cast<std::size_t>(det.correspondences[k].db_object)].correspondences;
   // The stereo points and the left camera's centre, for the free-space check.
+  // Every 3D point of the scene (stereo: the triangulated stereo matches; RGB-D: every 8th pixel
+  // of the depth image), for the free-space check and both table fits.
   std::vector<Eigen::Vector3d> points3d;
-  if (input.stereo())
+  if (input.stereo()) {
     for (const auto& c : candidates) points3d.push_back(c.sensor);
+  } else {
+    points3d = depth_points(input, options);
+  }
   // A first table plane from every 3D point: an object stands on or above it, so a hypothesis
   // whose box centre is below it (a box pose through the table cloth's spots) is not there.
   PlaneFit first_table;
-  if (options.table_check)
-    first_table =
-        fit_table_plane(input.stereo() ? points3d : depth_points(input, options), options);
+  if (options.table_check) first_table = fit_table_plane(points3d, options);
   const Pose table_from_sensor = first_table.T_sensor_table.inverse();
   const Eigen::Vector3d eye = input.rig.camera_at(0).T_sensor_camera.translation();
   DetectOptions seed_options = options;
@@ -454,18 +457,8 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
   step("pose hypotheses");
   // The table: the dominant plane of the 3D points that lie on no detected object.
   std::vector<Eigen::Vector3d> pts;
-  if (input.stereo()) {
-    std::vector<cv::Point2f> pl, pr;
-    for (const auto& [l, r] : det.stereo_matches) {
-      pl.push_back(f[0].keypoints[static_cast<std::size_t>(l)].pt);
-      pr.push_back(f[1].keypoints[static_cast<std::size_t>(r)].pt);
-    }
-    for (const auto& p : triangulate(input.rig, pl, pr))
-      if (p.z() > 0 && p.z() < 10 && !inside_any(p, det.objects, db, 0.01)) pts.push_back(p);
-  } else {
-    for (const auto& p : depth_points(input, options))
-      if (!inside_any(p, det.objects, db, 0.01)) pts.push_back(p);
-  }
+  for (const auto& p : points3d)
+    if (!inside_any(p, det.objects, db, 0.01)) pts.push_back(p);
   const PlaneFit plane = fit_table_plane(pts, options);
   det.table_points = static_cast<int>(pts.size());
   det.has_table = plane.found;
