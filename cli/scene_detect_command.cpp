@@ -198,6 +198,11 @@ void add_scene_detect_command(CLI::App& scene_app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--min-inliers", o.min_inliers, "Inliers a pose hypothesis needs")
       ->capture_default_str();
+  cmd->add_option("--index-trees", o.index_trees,
+                  "KD-trees of the FLANN index over the database's descriptors")
+      ->capture_default_str();
+  cmd->add_option("--index-checks", o.index_checks, "Leaves FLANN visits per query")
+      ->capture_default_str();
   cmd->add_option("--sift-contrast", o.sift_contrast,
                   "SIFT's contrast threshold in the images (lower: more keypoints)")
       ->capture_default_str();

@@ -12,6 +12,9 @@
 
 #include "cli/scene_imaging.hpp"
 #include "scene/imaging/box_faces.hpp"
+#include "scene/imaging/db_views.hpp"
+#include "scene/imaging/descriptor_index.hpp"
+#include "scene/imaging/detect.hpp"
 #include "scene/imaging/image_io.hpp"
 #include "scene/imaging/object_db.hpp"
 #include "scene/model/io.hpp"
@@ -32,6 +35,8 @@ struct ModelArgs {
   std::vector<std::string> faces;  // FACE=FILE
   std::int64_t procedural = -1;
   double px_per_mm = 1.0;
+  std::string views = "rendered";
+  scene::DbViewOptions view_options;
   scene::ModelOptions options;
 };
 
@@ -44,7 +49,8 @@ struct ObjectSpec {
   std::string where;  // for messages
 };
 
-scene::DbObject build(const ObjectSpec& s, const scene::ModelOptions& o) {
+scene::DbObject build(const ObjectSpec& s, const scene::ModelOptions& o, bool rendered,
+                      const scene::DbViewOptions& views) {
   std::array<cv::Mat, 6> tex;
   if (s.procedural >= 0)
     tex = scene::procedural_faces(s.half, static_cast<std::uint64_t>(s.procedural), o.px_per_m);
@@ -56,7 +62,9 @@ scene::DbObject build(const ObjectSpec& s, const scene::ModelOptions& o) {
     throw scene::ImagingError(s.where +
                               ": no face image and no procedural seed: nothing to "
                               "take keypoints from");
-  return scene::make_db_object(s.name, s.cls, s.half, tex, o);
+  scene::DbObject obj = scene::make_db_object(s.name, s.cls, s.half, tex, o);
+  if (rendered) scene::add_rendered_view_keypoints(obj, o, views);
+  return obj;
 }
 
 std::vector<ObjectSpec> read_spec(const std::string& path) {
@@ -126,6 +134,19 @@ int run_model(ModelArgs& a) {
   if (!(a.options.sift_contrast > 0 && a.options.sift_contrast < 1))
     return error("--sift-contrast: expected 0 < c < 1");
   a.options.px_per_m = a.px_per_mm * 1000.0;
+  if (a.views != "textures" && a.views != "rendered" && a.views != "both")
+    return error("--views: expected textures, rendered or both, got '" + a.views + "'");
+  a.options.texture_views = a.views != "rendered";
+  if (a.view_options.azimuths < 1 || a.view_options.azimuths > 64)
+    return error("--view-azimuths: expected 1..64");
+  for (const double e : a.view_options.elevations_deg)
+    if (!(e > 0 && e < 90)) return error("--view-elevations: expected degrees between 0 and 90");
+  for (const double d : a.view_options.distances_m)
+    if (!(d > 0.05 && d <= 20)) return error("--view-distances: expected metres, 0.05 < d <= 20");
+  if (a.view_options.elevations_deg.empty() || a.view_options.distances_m.empty())
+    return error("--view-elevations and --view-distances: expected at least one value");
+  if (!(a.view_options.focal_px >= 50 && a.view_options.focal_px <= 20000))
+    return error("--view-focal: expected 50..20000 pixels");
   std::vector<ObjectSpec> specs;
   try {
     if (!a.spec.empty()) {
@@ -169,10 +190,13 @@ int run_model(ModelArgs& a) {
     scene::ObjectDb db;
     for (const auto& s : specs) {
       if (db.find(s.name) >= 0) return error(s.where + ": duplicate name '" + s.name + "'");
-      db.objects.push_back(build(s, a.options));
+      db.objects.push_back(build(s, a.options, a.views != "textures", a.view_options));
     }
     if (db.num_keypoints() == 0)
       return error("no face texture has a SIFT keypoint: the database would be empty");
+    // A binary database keeps the descriptor index, so that `scene detect` need not build it.
+    if (fs::path(a.output).extension() == ".ksdb")
+      scene::add_saved_index(db, scene::DetectOptions{}.index_trees, 1);
     scene::save_object_db(db, a.output);
     std::cout << fmt::format("wrote {} object(s), {} keypoints to {}\n", db.objects.size(),
                              db.num_keypoints(), a.output);
@@ -213,6 +237,20 @@ void add_scene_model_command(CLI::App& scene_app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--sift-contrast", a->options.sift_contrast,
                   "SIFT's contrast threshold in the face views (lower: more keypoints)")
+      ->capture_default_str();
+  cmd->add_option("--views", a->views, "Database views: textures, rendered or both")
+      ->capture_default_str();
+  cmd->add_option("--view-azimuths", a->view_options.azimuths,
+                  "Rendered views: directions per ring")
+      ->capture_default_str();
+  cmd->add_option("--view-elevations", a->view_options.elevations_deg,
+                  "Rendered views: camera elevations, degrees")
+      ->delimiter(',');
+  cmd->add_option("--view-distances", a->view_options.distances_m,
+                  "Rendered views: camera distances, metres")
+      ->delimiter(',');
+  cmd->add_option("--view-focal", a->view_options.focal_px,
+                  "Rendered views: the camera's focal length, pixels")
       ->capture_default_str();
   cmd->add_option("--px-per-mm", a->px_per_mm, "Resolution of procedural textures")
       ->capture_default_str();

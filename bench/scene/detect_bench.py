@@ -251,7 +251,7 @@ def main():
         name = f"scene_{i:04d}"
         sp = os.path.join(synth, name + ".scene.json")
         truth = json.load(open(sp))
-        db = os.path.join(work, name + ".db.yml.gz")
+        db = os.path.join(work, name + ".db.ksdb")
         rdir = os.path.join(work, name + ".render")
         out = os.path.join(work, name + ".detected.scene.json")
         rng = random.Random(a.seed * 7919 + i)

@@ -5,7 +5,7 @@ dir=$1; ksmc=${KSMC:-build/cli/ksmc}; n=${2:-15}
 for i in $(seq -f "%04g" 0 $((n - 1))); do
   for opt in "--verify off --seed-inliers 4" ""; do
     s=$(date +%s.%N)
-    taskset -c 0 $ksmc scene detect --calib $dir/scene_$i.render/calib.json --db $dir/scene_$i.db.yml.gz -o /tmp/ab.json $opt > /dev/null
+    taskset -c 0 $ksmc scene detect --calib $dir/scene_$i.render/calib.json --db $dir/scene_$i.db.ksdb -o /tmp/ab.json $opt > /dev/null
     e=$(date +%s.%N)
     echo "${opt:-default} $(echo "$e - $s" | bc)"
   done

@@ -13,7 +13,10 @@ add_library(ksmc_scene_imaging STATIC
   pixel_rays.cpp
   object_db.cpp
   object_db_io.cpp
+  object_db_binary.cpp
+  descriptor_index.cpp
   render.cpp
+  db_views.cpp
   stereo_match.cpp
   pose_hypotheses.cpp
   guided_match.cpp

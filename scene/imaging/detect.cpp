@@ -5,9 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <opencv2/features2d.hpp>
-#include <opencv2/flann.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "scene/imaging/descriptor_index.hpp"
 #include "scene/imaging/image_io.hpp"
 #include "scene/model/camera.hpp"
 
@@ -34,8 +34,8 @@ Features sift_features(const cv::Mat& bgr, const DetectOptions& options) {
 /// another object or more than 5 mm from the first.
 std::vector<std::pair<int, int>> match_database(
     const cv::Mat& query, const ObjectDb& db, const std::vector<std::pair<int, int>>& owner,
-    cv::flann::Index& index, double ratio, std::vector<std::pair<int, int>>* nearest = nullptr,
-    std::vector<float>* nearest_sq = nullptr,
+    const DescriptorIndex& index, int checks, double ratio,
+    std::vector<std::pair<int, int>>* nearest = nullptr, std::vector<float>* nearest_sq = nullptr,
     std::vector<std::vector<DbNeighbour>>* knn = nullptr) {
   std::vector<std::pair<int, int>> out(static_cast<std::size_t>(query.rows), {-1, -1});
   if (nearest != nullptr) nearest->assign(out.size(), {-1, -1});
@@ -45,7 +45,7 @@ std::vector<std::pair<int, int>> match_database(
   constexpr int kNeighbours = 12;
   const int k = std::min<int>(kNeighbours, static_cast<int>(owner.size()));
   cv::Mat idx, dist;
-  index.knnSearch(query, idx, dist, k, cv::flann::SearchParams(32));
+  index.knn_search(query, k, checks, idx, dist);
   for (int i = 0; i < query.rows; ++i) {
     const auto best = owner[static_cast<std::size_t>(idx.at<int>(i, 0))];
     if (nearest != nullptr) (*nearest)[static_cast<std::size_t>(i)] = best;
@@ -192,6 +192,9 @@ std::string DetectOptions::validate() const {
   if (!(inlier_m > 0 && inlier_m < 1)) return "inlier_m: expected 0 < d < 1 m";
   if (min_inliers < 3) return "min_inliers: expected at least 3";
   if (!(sift_contrast > 0 && sift_contrast < 1)) return "sift_contrast: expected 0 < c < 1";
+  if (index_trees < 1 || index_trees > 16) return "index_trees (--index-trees): expected 1..16";
+  if (index_checks < 1 || index_checks > 4096)
+    return "index_checks (--index-checks): expected 1..4096";
   if (!(min_score >= 0 && min_score <= 1)) return "min_score: expected 0..1";
   if (!(max_see_through >= 0 && max_see_through <= 1)) return "max_see_through: expected 0..1";
   if (!(max_see_through_stereo >= 0 && max_see_through_stereo <= 1))
@@ -277,18 +280,16 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
       det.warnings.push_back(fmt::format("image {} has no SIFT keypoints", c + 1));
   }
   step("sift");
-  // Step 2: the database's descriptors in one FLANN index (KD-trees; seeded: FLANN draws its
-  // split dimensions with std::rand).
-  cv::Mat all_desc;
+  // Step 2: the database's descriptors in one FLANN index (KD-trees, seeded).
+  const cv::Mat all_desc = database_descriptors(db);
   std::vector<std::pair<int, int>> owner;
-  for (std::size_t o = 0; o < db.objects.size(); ++o) {
-    const DbObject& obj = db.objects[o];
-    if (obj.num_keypoints() == 0) continue;
-    all_desc.push_back(obj.descriptors);
-    for (int i = 0; i < obj.num_keypoints(); ++i) owner.emplace_back(static_cast<int>(o), i);
-  }
-  cvflann::seed_random(static_cast<unsigned>(options.seed));
-  cv::flann::Index index(all_desc, cv::flann::KDTreeIndexParams(4));
+  for (std::size_t o = 0; o < db.objects.size(); ++o)
+    for (int i = 0; i < db.objects[o].num_keypoints(); ++i)
+      owner.emplace_back(static_cast<int>(o), i);
+  // The database's saved index when it has the trees asked for, else one built now.
+  std::unique_ptr<DescriptorIndex> index = DescriptorIndex::load(all_desc, db.saved_index);
+  if (index == nullptr || index->trees() != options.index_trees)
+    index = std::make_unique<DescriptorIndex>(all_desc, options.index_trees, options.seed);
   step("database index");
   det.object_stats.assign(db.objects.size(), {});
   std::vector<Point3dCandidate> candidates;  // every 3D point, for guided matching
@@ -308,10 +309,10 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
     std::vector<float> dl, dr;
     std::vector<std::vector<DbNeighbour>> kl, kr;
     const bool knn = options.knn_candidates > 0;
-    const auto ml =
-        match_database(ql, db, owner, index, options.db_ratio, &nl, &dl, knn ? &kl : nullptr);
-    const auto mr =
-        match_database(qr, db, owner, index, options.db_ratio, &nr, &dr, knn ? &kr : nullptr);
+    const auto ml = match_database(ql, db, owner, *index, options.index_checks, options.db_ratio,
+                                   &nl, &dl, knn ? &kl : nullptr);
+    const auto mr = match_database(qr, db, owner, *index, options.index_checks, options.db_ratio,
+                                   &nr, &dr, knn ? &kr : nullptr);
     const std::vector<Eigen::Vector3d> X = triangulate(input.rig, pl, pr);
     for (std::size_t k = 0; k < X.size(); ++k) {
       if (!(X[k].z() > 0 && X[k].z() < 10)) continue;
@@ -340,8 +341,8 @@ Detection detect_objects(const DetectInput& input, const ObjectDb& db,
     std::vector<float> d0;
     std::vector<std::vector<DbNeighbour>> k0;
     const bool knn = options.knn_candidates > 0;
-    const auto m = match_database(f[0].descriptors, db, owner, index, options.db_ratio, nullptr,
-                                  &d0, knn ? &k0 : nullptr);
+    const auto m = match_database(f[0].descriptors, db, owner, *index, options.index_checks,
+                                  options.db_ratio, nullptr, &d0, knn ? &k0 : nullptr);
     for (std::size_t k = 0; k < m.size(); ++k) {
       const cv::Point2f p = f[0].keypoints[k].pt;
       const double z = depth_at(input.depth, p, options.depth_scale);

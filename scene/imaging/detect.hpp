@@ -31,6 +31,8 @@ namespace ksmc::scene {
 struct DetectOptions {
   std::uint64_t seed = 1;  ///< triple draws, table RANSAC, FLANN trees
   double db_ratio = 0.85;  ///< Lowe's ratio for database matches
+  int index_trees = 4;     ///< KD-trees of the FLANN index over the database's descriptors
+  int index_checks = 32;   ///< leaves FLANN visits per query
   /// SIFT's contrast threshold in the images (OpenCV's default 0.04; the faces are shaded, so
   /// lower finds keypoints on the darker ones).
   double sift_contrast = 0.02;

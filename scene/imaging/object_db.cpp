@@ -65,6 +65,7 @@ DbObject make_db_object(const std::string& name, const std::string& cls,
     // face point is then one place in every view; docs/scene-detect.md "Object database").
     std::vector<cv::KeyPoint> full;
     for (const auto& view : kDbViews) {
+      if (!options.texture_views) break;
       // The face as a camera sees it from further away (scale) and obliquely (one axis
       // shortened): warp, smooth what is shrunk, detect, and take the keypoints back.
       const double sx = view[0], sy = view[1];

@@ -34,6 +34,9 @@ struct DbObject {
 
 struct ObjectDb {
   std::vector<DbObject> objects;
+  /// The FLANN index over the objects' descriptors in order (DescriptorIndex::save), when the
+  /// database was built with one (`scene model` to a `.ksdb` file); empty: built when needed.
+  std::vector<unsigned char> saved_index;
   /// Index of the object named `name`, or -1.
   [[nodiscard]] int find(const std::string& name) const;
   [[nodiscard]] std::size_t num_keypoints() const;
@@ -49,6 +52,9 @@ struct ModelOptions {
   /// Procedural textures' resolution, pixels per metre (default 1000: 1 px/mm, about twice
   /// what a 640 x 480 camera with f = 525 px sees from 1 m).
   double px_per_m = 1000.0;
+  /// Keypoints of the face textures' five views (make_db_object); false: none (an object of
+  /// rendered views only, add_rendered_view_keypoints in db_views.hpp).
+  bool texture_views = true;
 };
 
 /// Builds one object: its textures' SIFT keypoints moved onto the faces. Throws ImagingError for

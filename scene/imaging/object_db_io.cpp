@@ -2,7 +2,8 @@
 // (YAML, gzip-compressed for `.yml.gz`, matrices in base64) with `format`, `version` and a
 // sequence `objects`; each object has name, class, half_extents, textures (face name and PNG
 // bytes), points (N x 3 float, box frame, metres), faces (N x 1 int), descriptors (N x 128
-// uint8: OpenCV's SIFT descriptors are whole numbers 0..255, so this loses nothing).
+// uint8: OpenCV's SIFT descriptors are whole numbers 0..255, so this loses nothing). A path
+// ending in `.ksdb` is the binary form of the same content (object_db_binary.hpp).
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "scene/imaging/box_faces.hpp"
 #include "scene/imaging/image_io.hpp"
 #include "scene/imaging/object_db.hpp"
+#include "scene/imaging/object_db_binary.hpp"
 
 namespace ksmc::scene {
 namespace {
@@ -98,19 +100,28 @@ void save_object_db(const ObjectDb& db, const std::string& path) {
   std::random_device rd;
   const fs::path tmp =
       target.parent_path() / fmt::format(".tmp-{:08x}-{}", rd(), target.filename().string());
+  const bool binary = target.extension() == ".ksdb";
   try {
-    cv::FileStorage out(tmp.string(), cv::FileStorage::WRITE | cv::FileStorage::BASE64);
-    if (!out.isOpened()) throw ImagingError(path + ": cannot write the database");
-    out << "format" << kObjectDbFormat << "version" << kObjectDbVersion;
-    out << "objects"
-        << "[";
-    for (const auto& o : db.objects) write_object(out, o);
-    out << "]";
-    out.release();
+    if (binary) {
+      detail::write_binary_object_db(db, tmp.string());
+    } else {
+      cv::FileStorage out(tmp.string(), cv::FileStorage::WRITE | cv::FileStorage::BASE64);
+      if (!out.isOpened()) throw ImagingError(path + ": cannot write the database");
+      out << "format" << kObjectDbFormat << "version" << kObjectDbVersion;
+      out << "objects"
+          << "[";
+      for (const auto& o : db.objects) write_object(out, o);
+      out << "]";
+      out.release();
+    }
   } catch (const cv::Exception& e) {
     std::error_code ec;
     fs::remove(tmp, ec);
     throw ImagingError(path + ": cannot write the database: " + e.what());
+  } catch (const ImagingError&) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
   }
   std::error_code ec;
   fs::rename(tmp, target, ec);
@@ -124,6 +135,13 @@ ObjectDb load_object_db(const std::string& path, bool textures) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw ImagingError(path + ": no such database file");
   ObjectDb db;
+  if (detail::is_binary_object_db(path)) {
+    db = detail::read_binary_object_db(path, textures);
+    for (std::size_t i = 0; i < db.objects.size(); ++i)
+      if (db.find(db.objects[i].name) != static_cast<int>(i))
+        throw ImagingError(where(path, i, db.objects[i].name) + ": duplicate name");
+    return db;
+  }
   try {
     cv::FileStorage in(path, cv::FileStorage::READ);
     if (!in.isOpened()) throw ImagingError(path + ": cannot read the database");

@@ -1,0 +1,161 @@
+#include "scene/imaging/db_views.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "scene/imaging/box_faces.hpp"
+#include "scene/imaging/render.hpp"
+
+namespace ksmc::scene {
+namespace {
+
+/// The box's rotation into the table frame with box axis `up` (0 x, 1 y, 2 z) along table z.
+Eigen::Matrix3d standing_on(int up) {
+  if (up == 0) return Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitY()).matrix();
+  if (up == 1) return Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()).matrix();
+  return Eigen::Matrix3d::Identity();
+}
+
+/// The camera (x right, y down, z forward) at `eye` looking at `target`, as T_table_camera.
+Pose camera_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  Pose T = Pose::Identity();
+  T.linear() << x, z.cross(x), z;
+  T.translation() = eye;
+  return T;
+}
+
+/// A one-object scene seen by a camera cropped to the box's projection (principal point moved,
+/// so the pixels are those of the full camera).
+Scene view_scene(const DbObject& o, const Pose& box_pose, const Pose& table_from_camera,
+                 const DbViewOptions& v) {
+  Scene s;
+  s.version = 2;
+  s.table.half_extents = {1.5, 1.5, 0.02};
+  s.table.T_sensor_table = table_from_camera.inverse();
+  SceneObject obj;
+  obj.id = obj.cls = o.name;
+  obj.half_extents = o.half_extents;
+  obj.pose_table = box_pose;
+  s.objects.push_back(obj);
+  double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner((c & 1 ? 1 : -1) * o.half_extents.x(),
+                                 (c & 2 ? 1 : -1) * o.half_extents.y(),
+                                 (c & 4 ? 1 : -1) * o.half_extents.z());
+    const Eigen::Vector3d p = s.table.T_sensor_table * (box_pose * corner);
+    const double u = v.focal_px * p.x() / p.z(), w = v.focal_px * p.y() / p.z();
+    u0 = std::min(u0, u);
+    u1 = std::max(u1, u);
+    v0 = std::min(v0, w);
+    v1 = std::max(v1, w);
+  }
+  const double x0 = std::floor(u0) - v.margin_px, y0 = std::floor(v0) - v.margin_px;
+  s.camera.width = static_cast<int>(std::ceil(u1) - x0) + v.margin_px + 1;
+  s.camera.height = static_cast<int>(std::ceil(v1) - y0) + v.margin_px + 1;
+  s.camera.K << v.focal_px, 0, -x0, 0, v.focal_px, -y0, 0, 0, 1;
+  s.camera.id = "view";
+  return s;
+}
+
+struct ViewKeypoint {
+  Eigen::Vector3d p;
+  int face;
+  float response;
+  cv::Mat descriptor;  // 1 x 128 CV_32F
+};
+
+}  // namespace
+
+void add_rendered_view_keypoints(DbObject& o, const ModelOptions& model,
+                                 const DbViewOptions& views) {
+  bool textured = false;
+  for (const auto& t : o.textures) textured = textured || !t.empty();
+  if (!textured) return;
+  ObjectDb db;
+  db.objects.push_back(o);
+  auto sift = cv::SIFT::create(0, 3, model.sift_contrast);
+  std::vector<ViewKeypoint> all;
+  std::uint64_t seed = 1;
+  for (int up = 0; up < 3; ++up) {
+    Pose box_pose = Pose::Identity();
+    box_pose.linear() = standing_on(up);
+    box_pose.translation() = Eigen::Vector3d(0, 0, o.half_extents[up]);
+    for (std::size_t e = 0; e < views.elevations_deg.size(); ++e)
+      for (const double r : views.distances_m)
+        for (int k = 0; k < views.azimuths; ++k) {
+          // Rings interleave their directions, so that the views of two rings differ.
+          const double az =
+              2 * std::numbers::pi * (k + 0.5 * static_cast<double>(e % 2)) / views.azimuths;
+          const double el = views.elevations_deg[e] * std::numbers::pi / 180;
+          const Eigen::Vector3d target = box_pose.translation();
+          const Eigen::Vector3d eye =
+              target + r * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                           std::sin(el));
+          const Pose table_from_camera = camera_at(eye, target);
+          const Scene s = view_scene(o, box_pose, table_from_camera, views);
+          RenderOptions ro;
+          ro.seed = seed++;
+          const cv::Mat colour = render_scene(s, db, ro).views[0].colour;
+          cv::Mat grey;
+          cv::cvtColor(colour, grey, cv::COLOR_BGR2GRAY);
+          std::vector<cv::KeyPoint> kps;
+          cv::Mat d;
+          sift->detectAndCompute(grey, cv::noArray(), kps, d);
+          // Where each keypoint's ray enters the box (box frame).
+          const Pose box_from_camera = box_pose.inverse() * table_from_camera;
+          const Eigen::Matrix3d K_inv = s.camera.K.inverse();
+          struct OnBox {
+            int row;
+            float response;
+            Eigen::Vector3d p;
+            int face;
+          };
+          std::vector<OnBox> on_box;
+          for (std::size_t i = 0; i < kps.size(); ++i) {
+            const Eigen::Vector3d ray = K_inv * Eigen::Vector3d(kps[i].pt.x, kps[i].pt.y, 1.0);
+            double t = 0;
+            int face = -1;
+            if (!ray_box_entry(box_from_camera.translation(), box_from_camera.linear() * ray,
+                               o.half_extents, t, face))
+              continue;
+            if (o.textures[face].empty()) continue;
+            on_box.push_back({static_cast<int>(i), kps[i].response,
+                              box_from_camera.translation() + t * (box_from_camera.linear() * ray),
+                              face});
+          }
+          std::stable_sort(on_box.begin(), on_box.end(),
+                           [](const OnBox& a, const OnBox& b) { return a.response > b.response; });
+          if (static_cast<int>(on_box.size()) > model.max_keypoints_per_face)
+            on_box.resize(static_cast<std::size_t>(model.max_keypoints_per_face));
+          for (const auto& k : on_box) all.push_back({k.p, k.face, k.response, d.row(k.row)});
+        }
+  }
+  if (all.empty()) return;
+  std::vector<float> pts;
+  std::vector<int> faces;
+  cv::Mat descriptors;
+  for (const auto& k : all) {
+    pts.insert(pts.end(), {static_cast<float>(k.p.x()), static_cast<float>(k.p.y()),
+                           static_cast<float>(k.p.z())});
+    faces.push_back(k.face);
+    descriptors.push_back(k.descriptor);
+  }
+  cv::Mat p(static_cast<int>(faces.size()), 3, CV_32F);
+  std::copy(pts.begin(), pts.end(), p.ptr<float>());
+  if (o.points.empty()) {
+    o.points = p;
+    o.faces = cv::Mat(faces, true);
+    o.descriptors = descriptors;
+  } else {
+    o.points.push_back(p);
+    o.faces.push_back(cv::Mat(faces, true));
+    o.descriptors.push_back(descriptors);
+  }
+}
+
+}  // namespace ksmc::scene
