@@ -62,6 +62,11 @@ Scene view_scene(const DbObject& o, const Pose& box_pose, const Pose& table_from
   return s;
 }
 
+/// The camera's distance from the box centre: as asked, but outside a box larger than it.
+double distance_of(const DbObject& o, double asked) {
+  return std::max(asked, 1.5 * o.half_extents.norm());
+}
+
 struct ViewKeypoint {
   Eigen::Vector3d p;
   int face;
@@ -76,8 +81,24 @@ void add_rendered_view_keypoints(DbObject& o, const ModelOptions& model,
   bool textured = false;
   for (const auto& t : o.textures) textured = textured || !t.empty();
   if (!textured) return;
+  // The renderer samples textures bilinearly: a face image much finer than a view's sub-pixels
+  // (a photograph of the face) is first reduced to about twice their resolution, else it aliases.
+  const double r_min = *std::min_element(views.distances_m.begin(), views.distances_m.end());
+  const double near = std::max(0.05, distance_of(o, r_min) - o.half_extents.norm());
+  const double max_px_per_m = 2.0 * RenderOptions{}.supersample * views.focal_px / near;
   ObjectDb db;
   db.objects.push_back(o);
+  for (int f = 0; f < kBoxFaces; ++f) {
+    cv::Mat& tex = db.objects[0].textures[f];
+    if (tex.empty()) continue;
+    const FaceFrame frame = box_face(o.half_extents, f);
+    const double px_per_m = std::max(tex.cols / (2 * frame.half_u), tex.rows / (2 * frame.half_v));
+    if (px_per_m <= max_px_per_m) continue;
+    cv::Mat reduced;
+    cv::resize(tex, reduced, cv::Size(), max_px_per_m / px_per_m, max_px_per_m / px_per_m,
+               cv::INTER_AREA);
+    tex = reduced;
+  }
   auto sift = cv::SIFT::create(0, 3, model.sift_contrast);
   std::vector<ViewKeypoint> all;
   std::uint64_t seed = 1;
@@ -86,8 +107,9 @@ void add_rendered_view_keypoints(DbObject& o, const ModelOptions& model,
     box_pose.linear() = standing_on(up);
     box_pose.translation() = Eigen::Vector3d(0, 0, o.half_extents[up]);
     for (std::size_t e = 0; e < views.elevations_deg.size(); ++e)
-      for (const double r : views.distances_m)
+      for (const double distance : views.distances_m)
         for (int k = 0; k < views.azimuths; ++k) {
+          const double r = distance_of(o, distance);
           // Rings interleave their directions, so that the views of two rings differ.
           const double az =
               2 * std::numbers::pi * (k + 0.5 * static_cast<double>(e % 2)) / views.azimuths;
