@@ -5,8 +5,10 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 #include "cli/scene_imaging.hpp"
@@ -15,6 +17,19 @@ namespace ksmc::cli {
 namespace {
 
 constexpr const char* kImagingCommands[] = {"model", "render", "detect"};
+
+/// Transparent huge pages for glibc's malloc (glibc 2.35 and later; older ones ignore the
+/// tunable), unless GLIBC_TUNABLES says otherwise. The image commands allocate image pyramids
+/// and databases of tens of megabytes; with 4 KB pages a third of `scene detect`'s time went to
+/// page faults (docs/scene-detect.md "Time").
+void ask_for_huge_pages() {
+  constexpr std::string_view kTunable = "glibc.malloc.hugetlb";
+  const char* set = std::getenv("GLIBC_TUNABLES");
+  const std::string now = set == nullptr ? "" : set;
+  if (now.find(kTunable) != std::string::npos) return;
+  const std::string value = (now.empty() ? "" : now + ":") + std::string(kTunable) + "=1";
+  ::setenv("GLIBC_TUNABLES", value.c_str(), 1);
+}
 
 }  // namespace
 
@@ -36,6 +51,7 @@ int run_scene_imaging_executable(int argc, char** argv) {
   }
   std::vector<char*> args(argv, argv + argc);
   args.push_back(nullptr);
+  ask_for_huge_pages();
   ::execv(exe.c_str(), args.data());
   print_error("ksmc scene", "cannot run " + exe.string() + ": " + std::strerror(errno));
   return kBadInput;
