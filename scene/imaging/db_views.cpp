@@ -86,8 +86,11 @@ void add_rendered_view_keypoints(DbObject& o, const ModelOptions& model,
   const double r_min = *std::min_element(views.distances_m.begin(), views.distances_m.end());
   const double near = std::max(0.05, distance_of(o, r_min) - o.half_extents.norm());
   const double max_px_per_m = 2.0 * RenderOptions{}.supersample * views.focal_px / near;
-  ObjectDb db;
-  db.objects.push_back(o);
+  ObjectDb db;  // what the renderer draws: the object's box and textures, without keypoints
+  db.objects.emplace_back();
+  db.objects[0].name = o.name;
+  db.objects[0].half_extents = o.half_extents;
+  db.objects[0].textures = o.textures;
   for (int f = 0; f < kBoxFaces; ++f) {
     cv::Mat& tex = db.objects[0].textures[f];
     if (tex.empty()) continue;

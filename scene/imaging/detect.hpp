@@ -29,7 +29,7 @@
 namespace ksmc::scene {
 
 struct DetectOptions {
-  std::uint64_t seed = 1;  ///< triple draws, table RANSAC, FLANN trees
+  std::uint64_t seed = 1;  ///< triple draws, table RANSAC, FLANN trees (unless saved in the DB)
   double db_ratio = 0.85;  ///< Lowe's ratio for database matches
   int index_trees = 4;     ///< KD-trees of the FLANN index over the database's descriptors
   int index_checks = 32;   ///< leaves FLANN visits per query
