@@ -219,6 +219,8 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--min-visible", type=float, default=0.3)
     ap.add_argument("--synth", default="", help="extra `scene synth` options")
+    ap.add_argument("--camera", default="640,480,525",
+                    help="the synthetic scenes' camera: width,height,focal length (pixels)")
     ap.add_argument("--detect", default="", help="extra `scene detect` options")
     ap.add_argument("--model", default="", help="extra `scene model` options (the database)")
     ap.add_argument("--eval", action="store_true", help="end to end: label and `scene eval`")
@@ -237,8 +239,9 @@ def main():
     os.makedirs(work, exist_ok=True)
     one_core = ["taskset", "-c", "0"] if shutil.which("taskset") else []
     synth = os.path.join(work, "synth")
+    width, height, focal = a.camera.split(",")
     run([ksmc, "scene", "synth", "--sensor", a.sensor, "--count", str(a.count), "--seed",
-         str(a.seed), "--image-width", "640", "--image-height", "480", "--focal-px", "525",
+         str(a.seed), "--image-width", width, "--image-height", height, "--focal-px", focal,
          "--pose-noise", "0,0", "--keypoint-noise", "0", "-o", synth] + a.synth.split())
     found = missed = 0
     dts, angs, times, detections, unmatched = [], [], [], 0, 0
