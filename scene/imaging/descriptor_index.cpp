@@ -39,6 +39,44 @@ std::uint64_t fnv1a(const unsigned char* p, std::size_t n) {
   return h;
 }
 
+/// FLANN's saved trees (kdtree_index.h saveIndex): an int, the tree count, then every tree's nodes
+/// in preorder, each {int divfeat; float divval; Node* child1; Node* child2}, a leaf (both
+/// children null) per descriptor whose divfeat is the descriptor's row, every other node with two
+/// children and a dimension as divfeat. True when `bytes` is exactly that for `rows` descriptors
+/// of `dims` dimensions: then a search cannot read outside the descriptors.
+bool valid_trees(const unsigned char* bytes, std::size_t n, std::uint64_t rows, int dims,
+                 std::uint32_t trees) {
+  constexpr std::size_t kNode = 2 * sizeof(int) + 2 * sizeof(void*);
+  if (rows == 0 || n != sizeof(int) + trees * (2 * rows - 1) * kNode) return false;
+  int count = 0;
+  std::memcpy(&count, bytes, sizeof count);
+  if (count != static_cast<int>(trees)) return false;
+  std::size_t at = sizeof(int);
+  for (std::uint32_t t = 0; t < trees; ++t) {
+    std::uint64_t leaves = 0;
+    std::size_t open = 1;  // subtrees still to read in this tree
+    while (open > 0) {
+      if (at + kNode > n) return false;
+      int divfeat = 0;
+      void* child[2] = {nullptr, nullptr};
+      std::memcpy(&divfeat, bytes + at, sizeof divfeat);
+      std::memcpy(child, bytes + at + 2 * sizeof(int), sizeof child);
+      at += kNode;
+      --open;
+      if (child[0] == nullptr && child[1] == nullptr) {
+        if (divfeat < 0 || static_cast<std::uint64_t>(divfeat) >= rows) return false;
+        ++leaves;
+      } else {
+        if (child[0] == nullptr || child[1] == nullptr || divfeat < 0 || divfeat >= dims)
+          return false;
+        open += 2;
+      }
+    }
+    if (leaves != rows) return false;
+  }
+  return at == n;
+}
+
 cvflann::Matrix<float> flann_matrix(const cv::Mat& m) {
   return {const_cast<float*>(m.ptr<float>()), static_cast<std::size_t>(m.rows),
           static_cast<std::size_t>(m.cols)};
@@ -97,7 +135,8 @@ std::unique_ptr<DescriptorIndex> DescriptorIndex::load(cv::Mat descriptors,
   if (std::memcmp(h.magic, want.magic, sizeof h.magic) != 0 ||
       std::memcmp(h.opencv, want.opencv, sizeof h.opencv) != 0 ||
       h.pointer_bytes != want.pointer_bytes || h.trees < 1 || h.trees > 64 ||
-      h.rows != static_cast<std::uint64_t>(descriptors.rows) || h.checksum != fnv1a(trees, n))
+      h.rows != static_cast<std::uint64_t>(descriptors.rows) || h.checksum != fnv1a(trees, n) ||
+      !valid_trees(trees, n, h.rows, descriptors.cols, h.trees))
     return nullptr;
   auto impl = std::make_unique<Impl>(descriptors, static_cast<int>(h.trees));
   FILE* f = fmemopen(const_cast<unsigned char*>(trees), n, "rb");

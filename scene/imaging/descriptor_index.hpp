@@ -20,7 +20,9 @@ class DescriptorIndex {
   /// to it, so it must outlive the index), seeded.
   DescriptorIndex(cv::Mat descriptors, int trees, std::uint64_t seed);
   /// Loads the trees saved by save() for the same descriptors; nullptr when `saved` was made by
-  /// another build of FLANN, for another number of descriptors or is damaged (its checksum).
+  /// another build of FLANN, for another number of descriptors, is damaged (its checksum), is
+  /// not a tree of one leaf per descriptor (so that no search reads outside them), or its trees
+  /// do not find sampled descriptors of `descriptors`.
   [[nodiscard]] static std::unique_ptr<DescriptorIndex> load(
       cv::Mat descriptors, const std::vector<unsigned char>& saved);
   ~DescriptorIndex();

@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -202,6 +203,23 @@ TEST(DescriptorIndex, ASavedIndexOfOtherDescriptorsOrDamagedIsNotUsed) {
   damaged[damaged.size() / 2] ^= 0x40;
   EXPECT_EQ(DescriptorIndex::load(all, damaged), nullptr);
   EXPECT_EQ(DescriptorIndex::load(all, {}), nullptr);
+  // A split dimension out of range with a checksum that fits (a crafted file): the trees are
+  // walked before FLANN gets them. The header is 48 bytes, its checksum (FNV-1a of the trees) the
+  // last 8; the trees start with their count (int), then the first root node's split dimension.
+  std::vector<unsigned char> crafted = db.saved_index;
+  const int dim = 1000;
+  std::memcpy(crafted.data() + 48 + sizeof(int), &dim, sizeof dim);
+  std::uint64_t h = 1469598103934665603ULL;
+  for (std::size_t i = 48; i < crafted.size(); ++i) h = (h ^ crafted[i]) * 1099511628211ULL;
+  std::memcpy(crafted.data() + 40, &h, sizeof h);
+  EXPECT_EQ(DescriptorIndex::load(all, crafted), nullptr);
+  // The same bytes with the original dimension load again (so the header layout above is right).
+  std::memcpy(crafted.data() + 48 + sizeof(int), db.saved_index.data() + 48 + sizeof(int),
+              sizeof dim);
+  h = 1469598103934665603ULL;
+  for (std::size_t i = 48; i < crafted.size(); ++i) h = (h ^ crafted[i]) * 1099511628211ULL;
+  std::memcpy(crafted.data() + 40, &h, sizeof h);
+  EXPECT_NE(DescriptorIndex::load(all, crafted), nullptr);
   // The same number of rows, other descriptors: the rows do not find themselves.
   cv::Mat other = all.clone();
   cv::flip(other, other, 0);
