@@ -68,25 +68,19 @@ double distance_of(const DbObject& o, double asked) {
 }
 
 struct ViewKeypoint {
-  Eigen::Vector3d p;
+  Eigen::Vector3d p;  // box frame
   int face;
-  float response;
   cv::Mat descriptor;  // 1 x 128 CV_32F
 };
 
-}  // namespace
-
-void add_rendered_view_keypoints(DbObject& o, const ModelOptions& model,
-                                 const DbViewOptions& views) {
-  bool textured = false;
-  for (const auto& t : o.textures) textured = textured || !t.empty();
-  if (!textured) return;
-  // The renderer samples textures bilinearly: a face image much finer than a view's sub-pixels
-  // (a photograph of the face) is first reduced to about twice their resolution, else it aliases.
+/// What the renderer draws: the object's box and textures, without keypoints. The renderer
+/// samples textures bilinearly, so a face image much finer than a view's sub-pixels (a
+/// photograph of the face) is first reduced to about twice their resolution, else it aliases.
+ObjectDb render_source(const DbObject& o, const DbViewOptions& views) {
   const double r_min = *std::min_element(views.distances_m.begin(), views.distances_m.end());
   const double near = std::max(0.05, distance_of(o, r_min) - o.half_extents.norm());
   const double max_px_per_m = 2.0 * RenderOptions{}.supersample * views.focal_px / near;
-  ObjectDb db;  // what the renderer draws: the object's box and textures, without keypoints
+  ObjectDb db;
   db.objects.emplace_back();
   db.objects[0].name = o.name;
   db.objects[0].half_extents = o.half_extents;
@@ -102,6 +96,57 @@ void add_rendered_view_keypoints(DbObject& o, const ModelOptions& model,
                cv::INTER_AREA);
     tex = reduced;
   }
+  return db;
+}
+
+/// The keypoints of one rendered view that lie on a textured face of the box, the strongest
+/// `max_keypoints` first.
+std::vector<ViewKeypoint> view_keypoints(const DbObject& o, const ObjectDb& source,
+                                         const Pose& box_pose, const Pose& table_from_camera,
+                                         std::uint64_t seed, cv::SIFT& sift, int max_keypoints,
+                                         const DbViewOptions& views) {
+  const Scene s = view_scene(o, box_pose, table_from_camera, views);
+  RenderOptions ro;
+  ro.seed = seed;
+  const cv::Mat colour = render_scene(s, source, ro).views[0].colour;
+  cv::Mat grey;
+  cv::cvtColor(colour, grey, cv::COLOR_BGR2GRAY);
+  std::vector<cv::KeyPoint> kps;
+  cv::Mat d;
+  sift.detectAndCompute(grey, cv::noArray(), kps, d);
+  // Where each keypoint's ray enters the box (box frame).
+  const Pose box_from_camera = box_pose.inverse() * table_from_camera;
+  const Eigen::Matrix3d K_inv = s.camera.K.inverse();
+  std::vector<int> on_box;
+  std::vector<ViewKeypoint> found(kps.size());
+  for (std::size_t i = 0; i < kps.size(); ++i) {
+    const Eigen::Vector3d ray =
+        box_from_camera.linear() * (K_inv * Eigen::Vector3d(kps[i].pt.x, kps[i].pt.y, 1.0));
+    double t = 0;
+    int face = -1;
+    if (!ray_box_entry(box_from_camera.translation(), ray, o.half_extents, t, face) ||
+        o.textures[face].empty())
+      continue;
+    found[i] = {box_from_camera.translation() + t * ray, face, d.row(static_cast<int>(i))};
+    on_box.push_back(static_cast<int>(i));
+  }
+  std::stable_sort(on_box.begin(), on_box.end(),
+                   [&](int a, int b) { return kps[a].response > kps[b].response; });
+  if (static_cast<int>(on_box.size()) > max_keypoints)
+    on_box.resize(static_cast<std::size_t>(max_keypoints));
+  std::vector<ViewKeypoint> out;
+  for (const int i : on_box) out.push_back(found[static_cast<std::size_t>(i)]);
+  return out;
+}
+
+}  // namespace
+
+void add_rendered_view_keypoints(DbObject& o, const ModelOptions& model,
+                                 const DbViewOptions& views) {
+  bool textured = false;
+  for (const auto& t : o.textures) textured = textured || !t.empty();
+  if (!textured) return;
+  const ObjectDb source = render_source(o, views);
   auto sift = cv::SIFT::create(0, 3, model.sift_contrast);
   std::vector<ViewKeypoint> all;
   std::uint64_t seed = 1;
@@ -121,43 +166,9 @@ void add_rendered_view_keypoints(DbObject& o, const ModelOptions& model,
           const Eigen::Vector3d eye =
               target + r * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
                                            std::sin(el));
-          const Pose table_from_camera = camera_at(eye, target);
-          const Scene s = view_scene(o, box_pose, table_from_camera, views);
-          RenderOptions ro;
-          ro.seed = seed++;
-          const cv::Mat colour = render_scene(s, db, ro).views[0].colour;
-          cv::Mat grey;
-          cv::cvtColor(colour, grey, cv::COLOR_BGR2GRAY);
-          std::vector<cv::KeyPoint> kps;
-          cv::Mat d;
-          sift->detectAndCompute(grey, cv::noArray(), kps, d);
-          // Where each keypoint's ray enters the box (box frame).
-          const Pose box_from_camera = box_pose.inverse() * table_from_camera;
-          const Eigen::Matrix3d K_inv = s.camera.K.inverse();
-          struct OnBox {
-            int row;
-            float response;
-            Eigen::Vector3d p;
-            int face;
-          };
-          std::vector<OnBox> on_box;
-          for (std::size_t i = 0; i < kps.size(); ++i) {
-            const Eigen::Vector3d ray = K_inv * Eigen::Vector3d(kps[i].pt.x, kps[i].pt.y, 1.0);
-            double t = 0;
-            int face = -1;
-            if (!ray_box_entry(box_from_camera.translation(), box_from_camera.linear() * ray,
-                               o.half_extents, t, face))
-              continue;
-            if (o.textures[face].empty()) continue;
-            on_box.push_back({static_cast<int>(i), kps[i].response,
-                              box_from_camera.translation() + t * (box_from_camera.linear() * ray),
-                              face});
-          }
-          std::stable_sort(on_box.begin(), on_box.end(),
-                           [](const OnBox& a, const OnBox& b) { return a.response > b.response; });
-          if (static_cast<int>(on_box.size()) > model.max_keypoints_per_face)
-            on_box.resize(static_cast<std::size_t>(model.max_keypoints_per_face));
-          for (const auto& k : on_box) all.push_back({k.p, k.face, k.response, d.row(k.row)});
+          const auto kps = view_keypoints(o, source, box_pose, camera_at(eye, target), seed++,
+                                          *sift, model.max_keypoints_per_face, views);
+          all.insert(all.end(), kps.begin(), kps.end());
         }
   }
   if (all.empty()) return;
