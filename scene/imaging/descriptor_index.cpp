@@ -111,6 +111,18 @@ std::vector<unsigned char> DescriptorIndex::save() const {
   if (f == nullptr) return {};
   impl_->tree.saveIndex(f);
   std::fclose(f);
+  // The nodes' child pointers are addresses of this process and a leaf's split value is never
+  // set: written as 1 (a child) or 0 (none), and 0, all FLANN reads of them, so that the same
+  // database gives the same bytes.
+  constexpr std::size_t kNode = 2 * sizeof(int) + 2 * sizeof(void*);
+  for (std::size_t at = sizeof(int); at + kNode <= size; at += kNode) {
+    unsigned char* node = reinterpret_cast<unsigned char*>(buf) + at;
+    void* child[2] = {nullptr, nullptr};
+    std::memcpy(child, node + 2 * sizeof(int), sizeof child);
+    const std::uintptr_t flags[2] = {child[0] != nullptr ? 1U : 0U, child[1] != nullptr ? 1U : 0U};
+    std::memcpy(node + 2 * sizeof(int), flags, sizeof flags);
+    if (flags[0] == 0 && flags[1] == 0) std::memset(node + sizeof(int), 0, sizeof(float));
+  }
   Header h = expected_header();
   h.trees = static_cast<std::uint32_t>(trees_);
   h.rows = static_cast<std::uint64_t>(descriptors_.rows);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 
 #include "scene/imaging/db_views.hpp"
 #include "scene/imaging/descriptor_index.hpp"
@@ -192,6 +193,15 @@ TEST(DescriptorIndex, ASavedIndexFindsWhatTheBuiltOneFinds) {
   int self = 0;
   for (int r = 0; r < q.rows; ++r) self += i2.at<int>(r, 0) == r ? 1 : 0;
   EXPECT_GT(self, 150);
+}
+
+TEST(DescriptorIndex, TheSameDescriptorsAndSeedSaveTheSameBytes) {
+  ObjectDb db = two_object_db();
+  const cv::Mat all = database_descriptors(db);
+  const auto first = std::make_unique<DescriptorIndex>(all, 4, 1);
+  const auto second = std::make_unique<DescriptorIndex>(all, 4, 1);  // other node addresses
+  EXPECT_EQ(first->save(), second->save());
+  EXPECT_NE(first->save(), DescriptorIndex(all, 4, 2).save());
 }
 
 TEST(DescriptorIndex, ASavedIndexOfOtherDescriptorsOrDamagedIsNotUsed) {
