@@ -117,7 +117,11 @@ def main():
             if p.poll() is None:
                 p.send_signal(signal.SIGINT)
             _, err = p.communicate(timeout=60)
-            if "second interrupt" in err:
+            written = err.find("the marginals so far are written")
+            second = err.find("second interrupt")
+            # A second signal that came after the first one's marginals were written stops a
+            # process that has nothing left to lose: the one-signal case again; try again.
+            if second >= 0 and not 0 <= written < second:
                 second_seen = True
                 break
             # The run wound down and wrote its marginals before the second signal came: that
