@@ -118,10 +118,10 @@ void save_object_db(const ObjectDb& db, const std::string& path) {
     std::error_code ec;
     fs::remove(tmp, ec);
     throw ImagingError(path + ": cannot write the database: " + e.what());
-  } catch (const ImagingError&) {
+  } catch (const ImagingError&) {  // names the temporary file: say the user's
     std::error_code ec;
     fs::remove(tmp, ec);
-    throw;
+    throw ImagingError(path + ": cannot write the database");
   }
   std::error_code ec;
   fs::rename(tmp, target, ec);
