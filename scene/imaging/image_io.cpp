@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
@@ -32,18 +33,30 @@ void png_append(png_structp png, png_bytep data, png_size_t size) {
   out->insert(out->end(), data, data + size);
 }
 
+/// Images up to 64 megapixels (three times that in bytes, twice over while decoding): a header
+/// that claims more is refused before anything is allocated.
+constexpr long long kMaxPixels = 1LL << 26;
+
+void check_size(int w, int h, const std::string& what) {
+  if (static_cast<long long>(w) * h > kMaxPixels)
+    throw ImagingError(what + ": the image is " + std::to_string(w) + " x " + std::to_string(h) +
+                       " pixels, more than the 64 megapixels supported");
+}
+
 }  // namespace
 
 cv::Mat read_colour_image(const std::string& path) {
   int w = 0, h = 0, n = 0;
+  if (stbi_info(path.c_str(), &w, &h, &n) != 0) check_size(w, h, path);
   unsigned char* data = stbi_load(path.c_str(), &w, &h, &n, 3);
   return rgb_to_bgr(data, w, h, path);
 }
 
 cv::Mat decode_colour_image(const std::vector<unsigned char>& bytes, const std::string& what) {
   int w = 0, h = 0, n = 0;
-  unsigned char* data =
-      stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h, &n, 3);
+  const int size = static_cast<int>(bytes.size());
+  if (stbi_info_from_memory(bytes.data(), size, &w, &h, &n) != 0) check_size(w, h, what);
+  unsigned char* data = stbi_load_from_memory(bytes.data(), size, &w, &h, &n, 3);
   return rgb_to_bgr(data, w, h, what);
 }
 
