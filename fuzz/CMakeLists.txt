@@ -55,3 +55,17 @@ ksmc_target_defaults(fmt_fuzz)
 target_link_libraries(fmt_fuzz PRIVATE ksmc::format)
 target_compile_options(fmt_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})
 target_link_options(fmt_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})
+
+find_package(PNG REQUIRED)
+# The binary object database reader and the saved descriptor index it carries: the four sources
+# they need, instrumented, without the rest of scene/imaging (OpenCV's core and FLANN as they are).
+add_executable(object_db_fuzz object_db_fuzz.cpp
+  ${PROJECT_SOURCE_DIR}/scene/imaging/object_db_binary.cpp
+  ${PROJECT_SOURCE_DIR}/scene/imaging/descriptor_index.cpp
+  ${PROJECT_SOURCE_DIR}/scene/imaging/image_io.cpp
+  ${PROJECT_SOURCE_DIR}/scene/imaging/box_faces.cpp)
+ksmc_target_defaults(object_db_fuzz)
+target_link_libraries(object_db_fuzz PRIVATE Eigen3::Eigen opencv_core opencv_imgproc opencv_flann PkgConfig::STB
+                      PNG::PNG fmt::fmt)
+target_compile_options(object_db_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})
+target_link_options(object_db_fuzz PRIVATE ${KSMC_FUZZ_FLAGS})

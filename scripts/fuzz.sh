@@ -12,7 +12,8 @@ shift || true
 
 CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DKSMC_BUILD_FUZZ=ON -DKSMC_BUILD_TESTS=OFF \
   -DKSMC_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-all_targets=(mln_parser_fuzz db_parser_fuzz model_check_fuzz scene_json_fuzz lsp_server_fuzz fmt_fuzz)
+all_targets=(mln_parser_fuzz db_parser_fuzz model_check_fuzz scene_json_fuzz lsp_server_fuzz fmt_fuzz
+  object_db_fuzz)
 targets=("${@:-${all_targets[@]}}")
 ninja -C "$build" -j2 "${targets[@]}"
 
@@ -52,6 +53,9 @@ for l in open(sys.argv[1], encoding="utf-8"):
         out+=b"Content-Length: %d\r\n\r\n" % len(b) + b
 sys.stdout.buffer.write(out)' "$f" >"$build/fuzz-corpus/lsp/$(basename "$(dirname "$f")")"
 done
+# object_db_fuzz reads binary object databases: the tiny ones of fuzz/seeds/ksdb (see its README).
+mkdir -p "$build/fuzz-corpus/ksdb"
+cp "$root"/fuzz/seeds/ksdb/*.ksdb "$build/fuzz-corpus/ksdb/"
 mkdir -p "$build/findings"
 
 status=0
@@ -61,11 +65,14 @@ for target in "${targets[@]}"; do
     model_check_fuzz) dir=model ;;
     scene_json_fuzz) dir=scene ;;
     lsp_server_fuzz) dir=lsp ;;
+    object_db_fuzz) dir=ksdb ;;
     *) dir=mln ;;
   esac
+  max_len=8192
+  [ "$target" = object_db_fuzz ] && max_len=65536  # a database with one small object is 10-20 KB
   log=$build/findings/$target.log
   echo "== $target for ${seconds}s (log: $log)"
-  if ! "$build/fuzz/$target" -max_total_time="$seconds" -max_len=8192 -timeout=10 \
+  if ! "$build/fuzz/$target" -max_total_time="$seconds" -max_len="$max_len" -timeout=10 \
     -artifact_prefix="$build/findings/" -print_final_stats=1 "$build/fuzz-corpus/$dir" >"$log" 2>&1; then
     status=1
     grep -E "ERROR|SUMMARY|Test unit written" "$log" || tail -20 "$log"

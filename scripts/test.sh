@@ -12,5 +12,5 @@ fuzz_seconds=${KSMC_FUZZ_SECONDS:-10}
 if [ "$fuzz_seconds" -gt 0 ]; then
   # fmt_fuzz runs on request: scripts/fuzz.sh SECONDS fmt_fuzz
   "$root/scripts/fuzz.sh" "$fuzz_seconds" mln_parser_fuzz db_parser_fuzz model_check_fuzz \
-    scene_json_fuzz lsp_server_fuzz
+    scene_json_fuzz lsp_server_fuzz object_db_fuzz
 fi

@@ -150,7 +150,11 @@ void write_binary_object_db(const ObjectDb& db, const std::string& path) {
 }
 
 ObjectDb read_binary_object_db(const std::string& path, bool textures) {
-  Reader r(file_bytes(path), path);
+  return parse_binary_object_db(file_bytes(path), path, textures);
+}
+
+ObjectDb parse_binary_object_db(std::vector<char> bytes, const std::string& path, bool textures) {
+  Reader r(std::move(bytes), path);
   char magic[sizeof kMagic];
   r.bytes(magic, sizeof magic, "magic");
   const auto version = r.value<std::uint32_t>("version");

@@ -11,6 +11,7 @@
 /// the magic "end-odb\n".
 
 #include <string>
+#include <vector>
 
 #include "scene/imaging/object_db.hpp"
 
@@ -23,5 +24,8 @@ void write_binary_object_db(const ObjectDb& db, const std::string& path);
 /// Reads and checks a binary database (lengths against the file's size, faces, the end magic).
 /// Throws ImagingError naming the file, the object and the item.
 [[nodiscard]] ObjectDb read_binary_object_db(const std::string& path, bool textures);
+/// The same for a file's bytes; `path` names them in the errors.
+[[nodiscard]] ObjectDb parse_binary_object_db(std::vector<char> bytes, const std::string& path,
+                                              bool textures);
 
 }  // namespace ksmc::scene::detail
