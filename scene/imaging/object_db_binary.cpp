@@ -51,6 +51,7 @@ class Reader {
     if (n > data_.size() - pos_)
       throw ImagingError(
           fmt::format("{}: {}: the file ends at byte {} (truncated?)", path_, what, data_.size()));
+    if (n == 0) return;  // p may be the data() of an empty vector: null
     std::memcpy(p, data_.data() + pos_, n);
     pos_ += n;
   }
