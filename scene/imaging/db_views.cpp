@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "scene/imaging/box_faces.hpp"
+#include "scene/imaging/pixel_rays.hpp"
 #include "scene/imaging/render.hpp"
 
 namespace ksmc::scene {
@@ -42,18 +43,12 @@ Scene view_scene(const DbObject& o, const Pose& box_pose, const Pose& table_from
   obj.half_extents = o.half_extents;
   obj.pose_table = box_pose;
   s.objects.push_back(obj);
-  double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
-  for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d corner((c & 1 ? 1 : -1) * o.half_extents.x(),
-                                 (c & 2 ? 1 : -1) * o.half_extents.y(),
-                                 (c & 4 ? 1 : -1) * o.half_extents.z());
-    const Eigen::Vector3d p = s.table.T_sensor_table * (box_pose * corner);
-    const double u = v.focal_px * p.x() / p.z(), w = v.focal_px * p.y() / p.z();
-    u0 = std::min(u0, u);
-    u1 = std::max(u1, u);
-    v0 = std::min(v0, w);
-    v1 = std::max(v1, w);
-  }
+  Camera full;  // the view's camera before the crop, principal point at the origin
+  full.K << v.focal_px, 0, 0, 0, v.focal_px, 0, 0, 0, 1;
+  // The camera stays outside the box (distance_of), so every corner is in front of it.
+  const Eigen::AlignedBox2d b =
+      box_pixel_bounds(full, s.table.T_sensor_table * box_pose, o.half_extents).value();
+  const double u0 = b.min().x(), v0 = b.min().y(), u1 = b.max().x(), v1 = b.max().y();
   const double x0 = std::floor(u0) - v.margin_px, y0 = std::floor(v0) - v.margin_px;
   s.camera.width = static_cast<int>(std::ceil(u1) - x0) + v.margin_px + 1;
   s.camera.height = static_cast<int>(std::ceil(v1) - y0) + v.margin_px + 1;

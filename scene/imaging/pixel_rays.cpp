@@ -34,4 +34,17 @@ int first_face(const Pose& box_from_cam, const Eigen::Vector3d& h, const Eigen::
   return face;
 }
 
+std::optional<Eigen::AlignedBox2d> box_pixel_bounds(const Camera& cam, const Pose& cam_from_box,
+                                                    const Eigen::Vector3d& h) {
+  Eigen::AlignedBox2d bounds;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d p =
+        cam_from_box * Eigen::Vector3d((c & 1 ? 1 : -1) * h.x(), (c & 2 ? 1 : -1) * h.y(),
+                                       (c & 4 ? 1 : -1) * h.z());
+    if (p.z() <= 1e-6) return std::nullopt;
+    bounds.extend(project_camera_point(cam, p));
+  }
+  return bounds;
+}
+
 }  // namespace ksmc::scene

@@ -88,23 +88,13 @@ VerifyScore HypothesisVerifier::score(int db_object, const Pose& sensor_from_obj
     const Camera& cam = cameras_[v];
     const Pose cam_from_box = cam.T_sensor_camera.inverse() * sensor_from_object;
     const Pose box_from_cam = cam_from_box.inverse();
-    double u0 = HUGE_VAL, v0 = HUGE_VAL, u1 = -HUGE_VAL, v1 = -HUGE_VAL;
-    bool in_front = true;
-    for (int c = 0; c < 8 && in_front; ++c) {
-      const Eigen::Vector3d p =
-          cam_from_box * Eigen::Vector3d((c & 1 ? 1 : -1) * h.x(), (c & 2 ? 1 : -1) * h.y(),
-                                         (c & 4 ? 1 : -1) * h.z());
-      if (p.z() <= 1e-6) in_front = false;
-      const Eigen::Vector2d q = project_camera_point(cam, p);
-      u0 = std::min(u0, q.x()), u1 = std::max(u1, q.x());
-      v0 = std::min(v0, q.y()), v1 = std::max(v1, q.y());
-    }
-    if (!in_front) continue;
+    const auto bounds = box_pixel_bounds(cam, cam_from_box, h);
+    if (!bounds) continue;
     const int e = options_.edge_px;
-    const int x0 = std::max(e, static_cast<int>(std::floor(u0)));
-    const int x1 = std::min(cam.width - 1 - e, static_cast<int>(std::ceil(u1)));
-    const int y0 = std::max(e, static_cast<int>(std::floor(v0)));
-    const int y1 = std::min(cam.height - 1 - e, static_cast<int>(std::ceil(v1)));
+    const int x0 = std::max(e, static_cast<int>(std::floor(bounds->min().x())));
+    const int x1 = std::min(cam.width - 1 - e, static_cast<int>(std::ceil(bounds->max().x())));
+    const int y0 = std::max(e, static_cast<int>(std::floor(bounds->min().y())));
+    const int y1 = std::min(cam.height - 1 - e, static_cast<int>(std::ceil(bounds->max().y())));
     if (x1 < x0 || y1 < y0) continue;
     // The faces turned to this camera, their textures blurred to the image's scale there (a
     // texture pixel per image pixel from the box centre's depth).
