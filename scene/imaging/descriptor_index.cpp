@@ -13,6 +13,8 @@ namespace {
 using Tree = cvflann::KDTreeIndex<cvflann::L2<float>>;
 
 constexpr char kMagic[8] = {'f', 'l', 'a', 'n', 'n', '-', 'k', 'd'};
+/// A saved KD-tree node: {int divfeat; float divval; Node* child1; Node* child2} (kdtree_index.h).
+constexpr std::size_t kNode = 2 * sizeof(int) + 2 * sizeof(void*);
 
 /// What a saved index must have been made by: FLANN's node layout is OpenCV's and the pointer
 /// size's.
@@ -46,7 +48,6 @@ std::uint64_t fnv1a(const unsigned char* p, std::size_t n) {
 /// of `dims` dimensions: then a search cannot read outside the descriptors.
 bool valid_trees(const unsigned char* bytes, std::size_t n, std::uint64_t rows, int dims,
                  std::uint32_t trees) {
-  constexpr std::size_t kNode = 2 * sizeof(int) + 2 * sizeof(void*);
   if (rows == 0 || n != sizeof(int) + trees * (2 * rows - 1) * kNode) return false;
   int count = 0;
   std::memcpy(&count, bytes, sizeof count);
@@ -114,7 +115,6 @@ std::vector<unsigned char> DescriptorIndex::save() const {
   // The nodes' child pointers are addresses of this process and a leaf's split value is never
   // set: written as 1 (a child) or 0 (none), and 0, all FLANN reads of them, so that the same
   // database gives the same bytes.
-  constexpr std::size_t kNode = 2 * sizeof(int) + 2 * sizeof(void*);
   for (std::size_t at = sizeof(int); at + kNode <= size; at += kNode) {
     unsigned char* node = reinterpret_cast<unsigned char*>(buf) + at;
     void* child[2] = {nullptr, nullptr};
